@@ -1,0 +1,20 @@
+# Every directory apps/<name>/ (except common/) is one program, creepkit-<name>, built from its *.cpp.
+# apps/common/ holds what the programs share (option parsing conventions, --version, error exit).
+file(GLOB _common CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
+add_library(creepkit_app_common STATIC ${_common})
+target_include_directories(creepkit_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(creepkit_app_common PUBLIC creepkit::io creepkit::analysis Boost::program_options
+                      creepkit_version PRIVATE creepkit_warnings)
+
+file(GLOB _dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(_d IN LISTS _dirs)
+  get_filename_component(_name ${_d} NAME)
+  if(IS_DIRECTORY ${_d} AND NOT _name STREQUAL "common")
+    file(GLOB _src CONFIGURE_DEPENDS ${_d}/*.cpp)
+    if(_src)
+      add_executable(creepkit-${_name} ${_src})
+      target_link_libraries(creepkit-${_name} PRIVATE creepkit_app_common creepkit_warnings)
+      set_target_properties(creepkit-${_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+    endif()
+  endif()
+endforeach()

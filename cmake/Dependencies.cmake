@@ -1,0 +1,34 @@
+# All third-party dependencies, found once. Every one is a Debian 12 package (scripts/install-deps.sh).
+if(NOT TARGET Eigen3::Eigen)
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)                 # Eigen3::Eigen
+endif()
+
+set(HDF5_PREFER_PARALLEL OFF)
+find_package(HDF5 REQUIRED COMPONENTS C)                      # serial libhdf5-dev, C API only
+if(HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "parallel HDF5 picked up (${HDF5_INCLUDE_DIRS}); creepkit wants libhdf5-dev (serial). "
+                      "Pass -DHDF5_C_COMPILER_EXECUTABLE=/usr/bin/h5cc")
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)     # no CMake config in Debian 12
+find_library(FFTW3_OMP_LIB NAMES fftw3_omp HINTS ${FFTW3_LIBRARY_DIRS} REQUIRED)
+
+find_package(Boost 1.74 REQUIRED CONFIG COMPONENTS program_options)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3.11 REQUIRED)
+
+# Random123 is header-only without a CMake config: check that it is there.
+find_path(RANDOM123_INCLUDE_DIR NAMES Random123/philox.h REQUIRED)
+if(NOT TARGET creepkit_random123)
+  add_library(creepkit_random123 INTERFACE)
+  target_include_directories(creepkit_random123 SYSTEM INTERFACE ${RANDOM123_INCLUDE_DIR})
+endif()
+
+if(CREEPKIT_BUILD_TESTS)
+  find_package(GTest 1.12 REQUIRED CONFIG)                   # GTest::gtest, GTest::gtest_main, GTest::gmock
+  include(GoogleTest)
+endif()
+if(CREEPKIT_BUILD_BENCHMARKS)
+  find_package(benchmark 1.7 CONFIG)                         # benchmark::benchmark
+endif()

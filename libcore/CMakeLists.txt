@@ -1,0 +1,17 @@
+# creepkit::core — value types and physics kernels (cell, shapes, frames, contacts, dynamics).
+# creepkit::io   — trajectory and table I/O; the only code that touches HDF5.
+# Sources are collected per directory, one concept per file.
+file(GLOB CREEPKIT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(creepkit_core STATIC ${CREEPKIT_CORE_SOURCES})
+add_library(creepkit::core ALIAS creepkit_core)
+target_include_directories(creepkit_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_features(creepkit_core PUBLIC cxx_std_20)
+target_link_libraries(creepkit_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+                      PRIVATE creepkit_warnings creepkit_random123)
+
+file(GLOB CREEPKIT_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp)
+add_library(creepkit_io STATIC ${CREEPKIT_IO_SOURCES})
+add_library(creepkit::io ALIAS creepkit_io)
+target_include_directories(creepkit_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(creepkit_io PUBLIC creepkit_core nlohmann_json::nlohmann_json
+                      PRIVATE creepkit_warnings creepkit_version HDF5::HDF5)
