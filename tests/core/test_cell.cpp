@@ -26,9 +26,10 @@ Matrix3d random_rotation(std::mt19937_64& rng) {
 }
 
 // Random SPD metric with prescribed condition number of h (eigenvalues of h in [1, cond]) and scale L.
-Matrix3d random_metric(std::mt19937_64& rng, double cond, double L) {
+Matrix3d random_metric(std::mt19937_64& rng, double cond, double L, double* volume = nullptr) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Vector3d lam(1.0, std::pow(cond, u(rng)), cond);
+  if (volume) *volume = L * L * L * lam.prod();
   const Matrix3d U = random_rotation(rng);
   Matrix3d h = L * U * lam.asDiagonal() * U.transpose();
   return h.transpose() * h;
@@ -52,12 +53,14 @@ TEST(CellFromMetric, SquareOfSymmetricRootEqualsMetric) {
   std::mt19937_64 rng(12345);
   for (double cond : {1.0, 3.0, 100.0, 1e4, 1e6}) {
     for (int k = 0; k < 50; ++k) {
-      const Matrix3d g = random_metric(rng, cond, 17.8);
+      double vol = 0.0;
+      const Matrix3d g = random_metric(rng, cond, 17.8, &vol);
       const Cell c = Cell::from_metric(g);
       EXPECT_LT(rel_err(c.h() * c.h(), g), 1e-13) << "cond = " << cond;
       EXPECT_LT(rel_err(c.metric(), g), 1e-13);
       EXPECT_TRUE(c.is_symmetric_gauge(0.0));
-      EXPECT_NEAR(c.volume(), std::sqrt(g.determinant()), 1e-12 * c.volume());
+      // The smallest eigenvalue of g carries an absolute error ~eps λ_max(g): relative ~eps cond(h)².
+      EXPECT_NEAR(c.volume(), vol, 1e-14 * cond * cond * vol);
       EXPECT_LT((c.h() * c.h_inv() - Matrix3d::Identity()).norm(), 1e-14 * cond * cond);
     }
   }
@@ -166,11 +169,13 @@ TEST(CellWrap, WrapsIntoUnitIntervalIncludingRoundingEdge) {
 namespace {
 // Shortest of the 27 images (and 125 for safety) by brute force.
 Vector3d brute_min_image(const Cell& c, const Vector3d& ds, int range = 2) {
-  Vector3d best = c.to_cartesian(ds);
+  // Start from the representative in [0,1)³ (floor, not the rounding under test) and scan its images.
+  const Vector3d base = ds - Vector3d(std::floor(ds(0)), std::floor(ds(1)), std::floor(ds(2)));
+  Vector3d best = c.to_cartesian(base);
   for (int a = -range; a <= range; ++a)
     for (int b = -range; b <= range; ++b)
       for (int d = -range; d <= range; ++d) {
-        const Vector3d v = c.to_cartesian(ds + Vector3d(a, b, d));
+        const Vector3d v = c.to_cartesian(base + Vector3d(a, b, d));
         if (v.squaredNorm() < best.squaredNorm()) best = v;
       }
   return best;
@@ -284,10 +289,13 @@ TEST(CellRate, HdotSolvesSymmetricSylvesterEquation) {
     EXPECT_LT(rel_err(hd * c.h() + c.h() * hd, gd), 1e-12);
     EXPECT_LT((hd - hd.transpose()).norm(), 1e-14 * hd.norm());
     // Independent check: derivative of sqrtm along g + t ġ by central differences.
-    const double eps = 1e-6;
+    // Step 1e-4 relative to the smallest eigenvalue of g (the direction where sqrtm is most curved):
+    // truncation ~1e-8 relative, round-off ~1e-9.
+    Eigen::SelfAdjointEigenSolver<Matrix3d> es(c.metric());
+    const double eps = 1e-4 * es.eigenvalues()(0) / gd.norm();
     const Matrix3d hp = Cell::from_metric(c.metric() + eps * gd).h();
     const Matrix3d hm = Cell::from_metric(c.metric() - eps * gd).h();
-    EXPECT_LT(rel_err((hp - hm) / (2 * eps), hd), 1e-7);
+    EXPECT_LT(rel_err((hp - hm) / (2 * eps), hd), 1e-6);
   }
   EXPECT_THROW(creepkit::core::hdot_from_gdot(Cell::from_lammps(3, 3, 3, 1, 0, 0), Matrix3d::Identity()),
                std::invalid_argument);

@@ -1,0 +1,31 @@
+# creepkit: the two set-up commands the README documents.
+#   make demo   install what is missing, build, run the main job on the embedded default in data/
+#   make test   install what is missing, build (Release + ASan/UBSan), run every test
+# Where `make` itself is missing, run `sh scripts/install-deps.sh` first.
+SHELL := /bin/bash
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+RELEASE := build/release
+ASAN := build/asan
+CMAKE_COMMON := -G Ninja -DPython3_EXECUTABLE=/usr/bin/python3
+
+define build_release
+	cmake -S . -B $(RELEASE) $(CMAKE_COMMON) -DCMAKE_BUILD_TYPE=Release -DCREEPKIT_BUILD_BENCHMARKS=ON
+	cmake --build $(RELEASE) -j$(JOBS)
+endef
+
+.PHONY: demo test
+
+demo:
+	sh scripts/install-deps.sh
+	$(build_release)
+	bash scripts/demo.sh $(RELEASE)
+
+test:
+	sh scripts/install-deps.sh
+	$(build_release)
+	cd $(RELEASE) && ctest --output-on-failure -j$(JOBS) --timeout 900
+	cmake -S . -B $(ASAN) $(CMAKE_COMMON) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+	  -DCMAKE_C_FLAGS_DEBUG="-O1 -g" -DCREEPKIT_SANITIZE=ON -DCREEPKIT_BUILD_BENCHMARKS=OFF
+	cmake --build $(ASAN) -j$(JOBS)
+	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --output-on-failure -j$(JOBS) -L fast --timeout 900
