@@ -23,9 +23,9 @@ demo:
 test:
 	sh scripts/install-deps.sh
 	$(build_release)
-	cd $(RELEASE) && ctest --output-on-failure -j$(JOBS) --timeout 900
+	cd $(RELEASE) && OMP_WAIT_POLICY=PASSIVE ctest --output-on-failure -j$(JOBS) --timeout 900
 	cmake -S . -B $(ASAN) $(CMAKE_COMMON) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
 	  -DCMAKE_C_FLAGS_DEBUG="-O1 -g" -DCREEPKIT_SANITIZE=ON -DCREEPKIT_BUILD_BENCHMARKS=OFF
 	cmake --build $(ASAN) -j$(JOBS)
-	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 OMP_WAIT_POLICY=PASSIVE \
 	  ctest --output-on-failure -j$(JOBS) -L fast --timeout 900
