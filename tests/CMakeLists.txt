@@ -20,3 +20,6 @@ creepkit_test_exe(test_io io fast creepkit::io HDF5::HDF5)
 creepkit_test_exe(test_analysis analysis fast creepkit::analysis)
 creepkit_test_exe(test_analysis_slow analysis_slow slow creepkit::analysis)
 
+if(CREEPKIT_BUILD_APPS)
+  creepkit_test_exe(test_apps apps fast creepkit_app_common)
+endif()
