@@ -22,4 +22,19 @@ creepkit_test_exe(test_analysis_slow analysis_slow slow creepkit::analysis)
 
 if(CREEPKIT_BUILD_APPS)
   creepkit_test_exe(test_apps apps fast creepkit_app_common)
+  add_dependencies(test_apps creepkit-analyze)   # the command-line tests run the built program
 endif()
+
+# --- io python checks ---
+# Cross-checks of creepkit's H5MD files with the tools users have (Debian's /usr/bin/python3 with
+# MDAnalysis and h5py), driven by a small helper executable (tests/io_tools/io_tool.cpp).
+add_executable(creepkit_io_tool ${CMAKE_CURRENT_SOURCE_DIR}/io_tools/io_tool.cpp)
+target_link_libraries(creepkit_io_tool PRIVATE creepkit::io creepkit_warnings)
+foreach(_check IN ITEMS mdanalysis_reads_creepkit_h5md sigkilled_writer_leaves_readable_frames)
+  add_test(NAME io_python_${_check}
+           COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/check_${_check}.py
+                   $<TARGET_FILE:creepkit_io_tool> ${CMAKE_CURRENT_BINARY_DIR}/io_python)
+  set_tests_properties(io_python_${_check} PROPERTIES LABELS python TIMEOUT 120
+                       ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
+endforeach()
+# --- end io python checks ---

@@ -1,0 +1,186 @@
+// creepkit-bench-forces: times the whole-configuration force, moment and stress evaluation on one packing,
+// so that exactly the same configuration can be timed beside another engine (issue 4). The neighbour list
+// is built once; after a warm-up the evaluation runs K times; JSON on stdout.
+#include "cli.hpp"
+
+#include "creepkit/core/contact/evaluate.hpp"
+#include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/random_packing.hpp"
+#include "creepkit/core/state.hpp"
+#include "creepkit/io/trajectory_reader.hpp"
+
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace ck = creepkit::core;
+namespace po = boost::program_options;
+using nlohmann::json;
+
+// Looks `key` up at the top level of /parameters or in its "contact" object.
+std::optional<json> lookup(const json& p, const std::string& key) {
+  if (p.is_object() && p.contains(key)) return p.at(key);
+  if (p.is_object() && p.contains("contact") && p.at("contact").is_object() && p.at("contact").contains(key))
+    return p.at("contact").at(key);
+  return std::nullopt;
+}
+
+// The contact model from /parameters: shape (string), d_p [d_p], modulus Y, normalising_volume V_p.
+ck::ContactModel model_from(const std::optional<json>& params, bool quiet, const std::string& app) {
+  std::string shape = "octahedron";
+  double d_p = 1.0;
+  double modulus = 1.0;
+  std::optional<double> vp;
+  if (!params) {
+    if (!quiet)
+      std::cerr << app << ": warning: the packing has no /parameters; taking octahedra of in-sphere diameter 1 "
+                          "with Y = 1\n";
+  } else {
+    std::vector<std::string> defaulted;
+    if (auto v = lookup(*params, "shape"); v && v->is_string()) shape = v->get<std::string>(); else defaulted.push_back("shape=octahedron");
+    if (auto v = lookup(*params, "d_p"); v && v->is_number()) d_p = v->get<double>(); else defaulted.push_back("d_p=1");
+    if (auto v = lookup(*params, "modulus"); v && v->is_number()) modulus = v->get<double>(); else defaulted.push_back("modulus=1");
+    if (auto v = lookup(*params, "normalising_volume"); v && v->is_number()) vp = v->get<double>();
+    if (!defaulted.empty() && !quiet) {
+      std::cerr << app << ": warning: /parameters lacks";
+      for (const auto& d : defaulted) std::cerr << " " << d.substr(0, d.find('=')) ;
+      std::cerr << "; using";
+      for (const auto& d : defaulted) std::cerr << " " << d;
+      std::cerr << "\n";
+    }
+  }
+  ck::ContactModel m;
+  m.shapes.push_back(ck::make_shape(shape, d_p));
+  m.law.modulus = modulus;
+  m.law.normalising_volume = vp ? *vp : m.shapes.front().volume();
+  m.validate();
+  return m;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string app = "creepkit-bench-forces";
+  return creepkit::app::run_app(app, [&]() {
+    creepkit::app::CommonOptions common;
+    std::string input;
+    std::int64_t frame = -1;
+    std::int64_t random_n = 0;
+    double phi = 0.55;
+    std::uint64_t seed = 42;
+    int evaluations = 20;
+    int warmup = 2;
+    double skin = ck::kDefaultSkin;
+    bool full = false;
+    po::options_description desc("Options");
+    desc.add_options()                                                                                       //
+        ("input", po::value<std::string>(&input), "packing file (creepkit H5MD, any H5MD, or LAMMPS dump)")  //
+        ("frame", po::value<std::int64_t>(&frame)->default_value(-1), "frame of --input to use (-1 = last)")  //
+        ("random", po::value<std::int64_t>(&random_n), "instead of --input: a random packing of N octahedra "
+                                                       "(d_p = 1, Y = 1; make_random_packing)")             //
+        ("phi", po::value<double>(&phi)->default_value(0.55, "0.55"), "packing fraction of --random, N V_p / Omega")  //
+        ("seed", po::value<std::uint64_t>(&seed)->default_value(42), "RNG seed of --random")                //
+        ("evaluations", po::value<int>(&evaluations)->default_value(20), "timed evaluations K (>= 1)")      //
+        ("warmup", po::value<int>(&warmup)->default_value(2), "untimed evaluations before timing (>= 0)")   //
+        ("skin", po::value<double>(&skin)->default_value(ck::kDefaultSkin, "0.3"), "neighbour-list skin [d_p]")     //
+        ("full", po::bool_switch(&full), "also classify contacts and build the contact list (default: forces, "
+                                         "moments, energy and stresses only)");
+    creepkit::app::add_common_options(desc, common);
+    po::variables_map vm;
+    po::positional_options_description pos;
+    if (!creepkit::app::parse_command_line(
+            argc, argv, app,
+            app + " (--input PACKING.h5 [--frame K] | --random N [--phi X] [--seed S]) [--threads N] [--evaluations K]",
+            desc, pos, vm, common))
+      return 0;
+    if (vm.count("input") == vm.count("random")) throw po::error("give exactly one of --input and --random");
+    if (evaluations < 1) throw po::error("--evaluations = " + std::to_string(evaluations) + " must be >= 1");
+    if (warmup < 0) throw po::error("--warmup = " + std::to_string(warmup) + " must be >= 0");
+    creepkit::app::apply_threads(common.threads);
+
+    ck::State state;
+    ck::ContactModel model;
+    json source;
+    if (vm.count("input")) {
+      auto reader = creepkit::io::open_trajectory(input);
+      const std::int64_t nf = reader->n_frames();
+      const std::int64_t k = frame < 0 ? nf + frame : frame;
+      if (k < 0 || k >= nf)
+        throw std::invalid_argument("--frame = " + std::to_string(frame) + " outside the " + std::to_string(nf) +
+                                    " frames of " + input);
+      state = ck::state_from_frame(reader->read_frame(k));
+      model = model_from(reader->parameters(), common.quiet, app);
+      source = {{"input", input}, {"frame", k}};
+    } else {
+      model = ck::ContactModel::octahedra();
+      ck::RandomPackingParams rp;
+      rp.n = random_n;
+      rp.packing_fraction = phi;
+      rp.seed = seed;
+      if (!common.quiet) std::cerr << app << ": generating a random packing of " << random_n << " octahedra\n";
+      state = ck::make_random_packing(rp, model);
+      source = {{"random", random_n}, {"phi", phi}, {"seed", seed}};
+    }
+
+    ck::NeighborList nl(model.interaction_range(), skin);
+    const auto tb = std::chrono::steady_clock::now();
+    nl.build(state.cell, state.s);
+    const double build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tb).count();
+
+    ck::EvaluationOptions opt;
+    opt.classify_contacts = full;
+    opt.collect_contacts = full;
+    opt.check_neighbor_list = false;  // the state does not move; checked once below
+    if (nl.needs_rebuild(state.cell, state.s)) throw std::runtime_error("neighbour list invalid right after its build");
+    ck::Evaluation ev;
+    ck::EvaluationWorkspace ws;
+    for (int w = 0; w < warmup; ++w) ck::evaluate_configuration(state, model, nl, ev, ws, opt);
+    std::vector<double> ms;
+    ms.reserve(static_cast<std::size_t>(evaluations));
+    for (int e = 0; e < evaluations; ++e) {
+      const auto t0 = std::chrono::steady_clock::now();
+      ck::evaluate_configuration(state, model, nl, ev, ws, opt);
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    if (!ev.ok() && !common.quiet)
+      std::cerr << app << ": warning: " << ev.n_flagged_grains << " flagged grains, " << ev.n_pair_errors
+                << " pair errors (" << ck::describe_pair_flags(ev.pair_flags) << ")\n";
+
+    const double n = static_cast<double>(state.size());
+    json out;
+    out["n"] = state.size();
+    out["contacts_per_grain"] = ev.contacts_per_grain();
+    out["contacts"] = ev.n_contacts;
+    out["pairs_per_grain"] = static_cast<double>(nl.n_pairs()) / n;
+    out["threads"] = omp_get_max_threads();
+    out["evaluations"] = evaluations;
+    out["ms_per_evaluation"] = median(ms);
+    out["ms_min"] = *std::min_element(ms.begin(), ms.end());
+    out["ms_max"] = *std::max_element(ms.begin(), ms.end());
+    out["grains_per_second"] = n / (median(ms) * 1e-3);
+    out["us_per_contact"] = ev.n_contacts > 0 ? median(ms) * 1e3 / static_cast<double>(ev.n_contacts) : 0.0;
+    out["neighbor_list_build_ms"] = build_ms;
+    out["mode"] = full ? "full" : "forces-moments-stress";
+    out["energy"] = ev.energy;
+    out["pressure"] = ev.pressure;
+    out["max_overlap_volume"] = ev.max_overlap_volume;
+    out["packing_fraction"] = n * model.shapes.front().volume() / state.cell.volume();
+    out["source"] = source;
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  });
+}
