@@ -1,0 +1,78 @@
+#pragma once
+// Jamming at a hydrostatic pressure P by the variable-cell enthalpy method (physics.md §4): minimise
+//   H(s, q, g) = U(s, q, g) + P Ω(g)
+// over grain translations, rotations and the cell with FIRE (fire.hpp) on length-scaled degrees of
+// freedom (physics.md §4.2):
+//   translation  Δu_i [d_p] (Cartesian, non-affine), applied as s_i += h⁻¹ Δu_i;      force F_i
+//   rotation     ψ_i = R θ_i [d_p], applied as q_i ← Exp(Δψ_i/R) ⊗ q_i;              force M_i / R
+//   cell         L_c ε [d_p] (symmetric strain, L_c = Ω^{1/3}), applied as g ← h (I+Δε)² h,
+//                h ← sqrtm(g) at fixed s;                                            force Ω(σ_int − P I)/L_c
+// (R = circumradius; −∂H/∂ε = Ω(σ_c − P I) for h → (I+ε)h, evaluate.hpp). The cell block is a full 3×3
+// matrix of DOFs whose symmetric entries move together, so FIRE's inner products are Frobenius products.
+// Converged when (physics.md §4.4) max_i |F_i| < tol P d_p², max_i |M_i| < tol P d_p³ and
+// max_ab |σ_int − P I|_ab < tol P (tol = 1e−5). A minimum has F_i = 0, M_i = 0, σ_int = P I.
+#include "creepkit/core/contact/evaluate.hpp"
+#include "creepkit/core/dynamics/fire.hpp"
+#include "creepkit/core/state.hpp"
+
+#include <cstdint>
+#include <functional>
+
+namespace creepkit::core {
+
+struct JammingParams {
+  double pressure = 1e-4;             ///< target P [Y] (> 0)
+  double tolerance = 1e-5;            ///< residual tolerance relative to P (physics.md §4.4)
+  std::int64_t max_iterations = 2000000;  ///< step cap; reaching it is a failure
+  double cell_mass = 1.0;             ///< m_c of the cell DOFs (grain masses are 1)
+  double skin = 0.3;                  ///< neighbour-list skin [d_p]
+  FireParams fire = default_fire();   ///< Δt in units of sqrt(m/k_ref), k_ref = Y A_f²/V_p (set by default_fire)
+  /// FIRE defaults of physics.md §4.2 with Δt_init = 0.1, Δt_max = 1 in sqrt(m/k_ref) units for octahedra
+  /// (k_ref = 0.48714 Y d_p) and a 0.01 d_p step cap.
+  static FireParams default_fire();
+  void validate() const;
+};
+
+/// Residuals of a configuration relative to P (physics.md §4.4, dimensionless).
+struct JammingResiduals {
+  double force = 0.0;   ///< max_i |F_i| / (P d_p²)
+  double moment = 0.0;  ///< max_i |M_i| / (P d_p³)
+  double stress = 0.0;  ///< max_ab |σ_int − P I|_ab / P
+  double max() const { return std::max(force, std::max(moment, stress)); }
+};
+
+JammingResiduals jamming_residuals(const Evaluation& ev, double pressure);
+
+struct JammingProgress {
+  std::int64_t iteration = 0;
+  double enthalpy = 0.0;  ///< H = U + PΩ [Y d_p³]
+  double phi = 0.0;       ///< N V_grain / Ω
+  JammingResiduals residuals;
+};
+
+struct JammingReport {
+  std::int64_t iterations = 0;
+  bool converged = false;
+  double enthalpy_initial = 0.0;  ///< [Y d_p³]
+  double enthalpy_final = 0.0;
+  JammingResiduals residuals;     ///< at the final state
+  std::int64_t fire_restarts = 0;
+  std::uint64_t neighbor_builds = 0;
+};
+
+/// Minimises H in place. `progress` (optional) is called every `progress_every` iterations and at the end.
+/// Throws std::runtime_error if the step cap is reached without convergence (message gives the residuals),
+/// std::domain_error if the configuration becomes non-finite.
+JammingReport jam(State& state, const ContactModel& model, const JammingParams& params,
+                  const std::function<void(const JammingProgress&)>& progress = {},
+                  std::int64_t progress_every = 1000);
+
+/// Plain steepest descent on the same scaled DOFs: x ← x + η F for `iterations` steps (η [d_p per unit
+/// scaled force]). Returns H after the last step. Used to check that a jammed state is a minimum.
+double steepest_descent(State& state, const ContactModel& model, double pressure, double step, std::int64_t iterations,
+                        double skin = 0.3);
+
+/// H = U + P Ω of a state [Y d_p³] (evaluates it).
+double enthalpy(const State& state, const ContactModel& model, double pressure);
+
+}  // namespace creepkit::core

@@ -1,0 +1,179 @@
+#include "creepkit/core/dynamics/jamming.hpp"
+
+#include "creepkit/core/dynamics/overdamped.hpp"
+#include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/orientation.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace creepkit::core {
+namespace {
+
+constexpr double kRefStiffness = 0.48714;  // k_ref = Y A_f²/V_p for octahedra with d_p = 1 (physics.md §2.6)
+
+std::string num(double x) {
+  std::ostringstream os;
+  os.precision(6);
+  os << x;
+  return os.str();
+}
+
+double grain_volume_sum(const State& x, const ContactModel& m) {
+  double v = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) v += m.shapes[static_cast<std::size_t>(x.species_of(i))].volume();
+  return v;
+}
+
+// Scaled generalized force −∂H/∂x of the DOF layout [Δu (3N) | ψ (3N) | cell (9)].
+void scaled_force(const State& x, const Evaluation& ev, const ContactModel& m, double P, Eigen::VectorXd& f) {
+  const auto n = static_cast<Eigen::Index>(x.size());
+  f.resize(6 * n + 9);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double R = m.shapes[static_cast<std::size_t>(x.species_of(static_cast<std::size_t>(i)))].circumradius();
+    f.segment<3>(3 * i) = ev.force[static_cast<std::size_t>(i)];
+    f.segment<3>(3 * n + 3 * i) = ev.moment[static_cast<std::size_t>(i)] / R;
+  }
+  const double omega = x.cell.volume();
+  const double Lc = std::cbrt(omega);
+  const Eigen::Matrix3d fc = omega * (ev.sigma_int - P * Eigen::Matrix3d::Identity()) / Lc;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) f[6 * n + 3 * r + c] = fc(r, c);
+}
+
+void apply_displacement(State& x, const ContactModel& m, const Eigen::VectorXd& dx) {
+  const auto n = static_cast<Eigen::Index>(x.size());
+  const Eigen::Matrix3d hi = x.cell.h_inv();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double R = m.shapes[static_cast<std::size_t>(x.species_of(k))].circumradius();
+    const Eigen::Vector3d ds = hi * dx.segment<3>(3 * i);
+    x.s_unwrapped[k] += ds;
+    x.s[k] = Cell::wrap(x.s[k] + ds);
+    x.q[k] = apply_rotation_increment(x.q[k], dx.segment<3>(3 * n + 3 * i) / R);
+  }
+  const double Lc = std::cbrt(x.cell.volume());
+  Eigen::Matrix3d de;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) de(r, c) = dx[6 * n + 3 * r + c] / Lc;
+  de = (0.5 * (de + de.transpose())).eval();
+  const Eigen::Matrix3d a = Eigen::Matrix3d::Identity() + de;
+  const Eigen::Matrix3d& h = x.cell.h();
+  x.cell = Cell::from_metric(h * a * a * h);
+}
+
+}  // namespace
+
+FireParams JammingParams::default_fire() {
+  FireParams f;
+  const double t = 1.0 / std::sqrt(kRefStiffness);
+  f.dt_init = 0.1 * t;
+  f.dt_max = 1.0 * t;
+  f.max_step = 0.01;
+  return f;
+}
+
+void JammingParams::validate() const {
+  if (!(pressure > 0.0) || !std::isfinite(pressure))
+    throw std::invalid_argument("jamming: pressure = " + num(pressure) + " must be > 0 [Y]");
+  if (!(tolerance > 0.0)) throw std::invalid_argument("jamming: tolerance = " + num(tolerance) + " must be > 0");
+  if (max_iterations < 1) throw std::invalid_argument("jamming: max_iterations must be >= 1");
+  if (!(cell_mass > 0.0)) throw std::invalid_argument("jamming: cell_mass = " + num(cell_mass) + " must be > 0");
+  if (!(skin >= 0.0)) throw std::invalid_argument("jamming: skin = " + num(skin) + " must be >= 0 [d_p]");
+  fire.validate();
+}
+
+JammingResiduals jamming_residuals(const Evaluation& ev, double P) {
+  JammingResiduals r;
+  for (const auto& f : ev.force) r.force = std::max(r.force, f.norm());
+  for (const auto& m : ev.moment) r.moment = std::max(r.moment, m.norm());
+  r.force /= P;
+  r.moment /= P;
+  r.stress = (ev.sigma_int - P * Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() / P;
+  return r;
+}
+
+JammingReport jam(State& x, const ContactModel& m, const JammingParams& p,
+                  const std::function<void(const JammingProgress&)>& progress, std::int64_t progress_every) {
+  p.validate();
+  m.validate();
+  x.validate(static_cast<std::int32_t>(m.shapes.size()));
+  NeighborList nl(m.interaction_range(), p.skin);
+  Evaluation ev;
+  EvaluationWorkspace ws;
+  EvaluationOptions eo;
+  eo.classify_contacts = false;
+  eo.collect_contacts = false;
+  eo.check_neighbor_list = false;
+  const auto n = static_cast<Eigen::Index>(x.size());
+  Eigen::VectorXd inv_mass = Eigen::VectorXd::Ones(6 * n + 9);
+  inv_mass.tail<9>().setConstant(1.0 / p.cell_mass);
+  FireState fire = make_fire_state(6 * n + 9, p.fire);
+  const double vgrains = grain_volume_sum(x, m);
+  Eigen::VectorXd f;
+  JammingReport rep;
+  auto evaluate = [&]() {
+    nl.update(x.cell, x.s);
+    evaluate_configuration(x, m, nl, ev, ws, eo);
+    check_evaluation_finite(ev, x);
+  };
+  evaluate();
+  rep.enthalpy_initial = ev.energy + p.pressure * x.cell.volume();
+  for (std::int64_t it = 0;; ++it) {
+    const JammingResiduals res = jamming_residuals(ev, p.pressure);
+    const bool done = res.max() < p.tolerance;
+    if (progress && (done || it % std::max<std::int64_t>(1, progress_every) == 0))
+      progress({it, ev.energy + p.pressure * x.cell.volume(), vgrains / x.cell.volume(), res});
+    if (done) {
+      rep.converged = true;
+      rep.iterations = it;
+      rep.residuals = res;
+      break;
+    }
+    if (it >= p.max_iterations)
+      throw std::runtime_error("jamming did not converge in " + std::to_string(p.max_iterations) +
+                               " FIRE iterations: residuals force " + num(res.force) + ", moment " + num(res.moment) +
+                               ", stress " + num(res.stress) + " (relative to P; tolerance " + num(p.tolerance) + ")");
+    scaled_force(x, ev, m, p.pressure, f);
+    const Eigen::VectorXd dx = fire_iteration(fire, f, inv_mass, p.fire);
+    apply_displacement(x, m, dx);
+    x.step += 1;
+    evaluate();
+  }
+  rep.enthalpy_final = ev.energy + p.pressure * x.cell.volume();
+  rep.fire_restarts = fire.n_restarts;
+  rep.neighbor_builds = nl.n_builds();
+  return rep;
+}
+
+double enthalpy(const State& x, const ContactModel& m, double P) {
+  EvaluationOptions eo;
+  eo.collect_contacts = false;
+  eo.classify_contacts = false;
+  const Evaluation ev = evaluate_configuration(x, m, eo);
+  return ev.energy + P * x.cell.volume();
+}
+
+double steepest_descent(State& x, const ContactModel& m, double P, double step, std::int64_t iterations, double skin) {
+  NeighborList nl(m.interaction_range(), skin);
+  Evaluation ev;
+  EvaluationWorkspace ws;
+  EvaluationOptions eo;
+  eo.classify_contacts = false;
+  eo.collect_contacts = false;
+  eo.check_neighbor_list = false;
+  Eigen::VectorXd f;
+  for (std::int64_t it = 0; it < iterations; ++it) {
+    nl.update(x.cell, x.s);
+    evaluate_configuration(x, m, nl, ev, ws, eo);
+    check_evaluation_finite(ev, x);
+    scaled_force(x, ev, m, P, f);
+    apply_displacement(x, m, step * f);
+  }
+  nl.update(x.cell, x.s);
+  evaluate_configuration(x, m, nl, ev, ws, eo);
+  return ev.energy + P * x.cell.volume();
+}
+
+}  // namespace creepkit::core
