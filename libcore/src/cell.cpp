@@ -51,6 +51,18 @@ Cell Cell::from_h(const Eigen::Matrix3d& h) {
   return Cell(h, inv, det);
 }
 
+Cell Cell::restore(const Eigen::Matrix3d& h, const Eigen::Matrix3d& h_inv, double volume) {
+  require_finite(h, "Cell::restore", "h");
+  require_finite(h_inv, "Cell::restore", "h_inv");
+  const double det = h.determinant();
+  require_positive_volume(h, det, "Cell::restore");
+  const double err = (h * h_inv - Eigen::Matrix3d::Identity()).norm();
+  if (!(err < 1e-10)) throw std::invalid_argument("Cell::restore: h_inv is not the inverse of h, |h h_inv - I| = " + fmt(err));
+  if (!std::isfinite(volume) || !(std::abs(volume - det) < 1e-10 * std::abs(det)))
+    throw std::invalid_argument("Cell::restore: volume = " + fmt(volume) + " does not match det h = " + fmt(det));
+  return Cell(h, h_inv, volume);
+}
+
 Cell Cell::from_edge_rows(const Eigen::Matrix3d& edges) {
   require_finite(edges, "Cell::from_edge_rows", "edges");
   return from_h(edges.transpose());

@@ -373,3 +373,14 @@ TEST(CellErrors, RejectsBadInputWithMessageNamingTheValue) {
   EXPECT_THAT([&] { (void)Cell::from_edge_rows(rows); },
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("edges(0,0) = inf")));
 }
+
+TEST(CellRestore, ReproducesACellBitForBitAndChecksConsistency) {
+  std::mt19937_64 rng(51);
+  const Cell c = Cell::from_metric(random_metric(rng, 4.0, 9.0));
+  const Cell r = Cell::restore(c.h(), c.h_inv(), c.volume());
+  EXPECT_EQ(r.h(), c.h());
+  EXPECT_EQ(r.h_inv(), c.h_inv());
+  EXPECT_EQ(r.volume(), c.volume());
+  EXPECT_THROW(Cell::restore(c.h(), 2.0 * c.h_inv(), c.volume()), std::invalid_argument);
+  EXPECT_THROW(Cell::restore(c.h(), c.h_inv(), 1.1 * c.volume()), std::invalid_argument);
+}

@@ -44,6 +44,11 @@ class Cell {
   /// a2 = (xy,ly,0), a3 = (xz,yz,lz). Triangular gauge.
   static Cell from_lammps(double lx, double ly, double lz, double xy, double xz, double yz);
 
+  /// Restores a cell bit for bit from a checkpoint: h, h⁻¹ and Ω exactly as stored (no recomputation,
+  /// so a resumed run continues with the very same numbers). Throws std::invalid_argument unless all are
+  /// finite, det h > 0, ‖h h⁻¹ − I‖ < 1e−10 and |Ω − det h| < 1e−10 Ω.
+  static Cell restore(const Eigen::Matrix3d& h, const Eigen::Matrix3d& h_inv, double volume);
+
   Cell();  ///< unit cube
 
   const Eigen::Matrix3d& h() const { return h_; }
