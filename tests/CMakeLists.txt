@@ -23,6 +23,10 @@ creepkit_test_exe(test_analysis_slow analysis_slow slow creepkit::analysis)
 if(CREEPKIT_BUILD_APPS)
   creepkit_test_exe(test_apps apps fast creepkit_app_common)
   add_dependencies(test_apps creepkit-analyze)   # the command-line tests run the built program
+  creepkit_test_exe(test_apps_slow apps_slow slow creepkit::io)
+  if(TARGET test_apps_slow)
+    add_dependencies(test_apps_slow creepkit-creep)
+  endif()
 endif()
 
 # --- io python checks ---

@@ -1,0 +1,188 @@
+// creepkit-creep end to end on the committed N = 64 packing (tests/data/packings): the direction of the
+// physics, the Lyapunov bound, time-step convergence, thread-count invariance, and bit-identical resume
+// after SIGKILL and after SIGTERM.
+#include "creepkit/io/checkpoint.hpp"
+#include "creepkit/io/result_file.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+namespace fs = std::filesystem;
+using namespace creepkit;
+
+namespace {
+
+const std::string kBin = std::string(CREEPKIT_BINARY_DIR) + "/bin/creepkit-creep";
+const std::string kPacking = std::string(CREEPKIT_TEST_DATA_DIR) + "/packings/oct_n64_p1e-3_s3.h5";
+constexpr double kP = 1e-3;
+
+fs::path scratch() {
+  fs::path d = fs::temp_directory_path() / ("creepkit-test-creep-" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+std::vector<std::string> base_args(const fs::path& out, double sigma_ext, double duration) {
+  return {kBin, kPacking, "-o", out.string(), "--sigma-ext", std::to_string(sigma_ext), "--duration",
+          std::to_string(duration), "--frames-per-decade", "10", "--frames-every", "100", "--observables-every", "25",
+          "-q"};
+}
+
+pid_t spawn(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  return pid;
+}
+
+int run(std::vector<std::string> args) {
+  const pid_t pid = spawn(std::move(args));
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::vector<double> dataset(const fs::path& f, const std::string& d) { return io::read_double_dataset(f, d).data; }
+
+void expect_same_state(const fs::path& a, const fs::path& b) {
+  const io::Checkpoint x = io::read_checkpoint(a), y = io::read_checkpoint(b);
+  EXPECT_TRUE(x.state == y.state) << a << " vs " << b;
+  EXPECT_EQ(x.state.cell.h(), y.state.cell.h());
+  EXPECT_EQ(x.state.time, y.state.time);
+  EXPECT_EQ(x.state.step, y.state.step);
+}
+
+// Starts a run, waits until its first checkpoint exists, then sends `sig`.
+void interrupt(std::vector<std::string> args, const fs::path& ckpt, int sig) {
+  fs::remove(ckpt);
+  const pid_t pid = spawn(std::move(args));
+  ASSERT_GT(pid, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(ckpt) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  kill(pid, sig);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (sig == SIGTERM) {
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  }
+}
+
+}  // namespace
+
+TEST(CreepApp, ShortensAlongXFirstAndIsDriftFreeWithoutLoad) {
+  const fs::path d = scratch();
+  ASSERT_EQ(run(base_args(d / "load.h5", 1e-2 * kP, 400)), 0);
+  ASSERT_EQ(run(base_args(d / "zero.h5", 0.0, 400)), 0);
+  const auto exx = dataset(d / "load.h5", "/observables/eps_xx/value");
+  const auto etr = dataset(d / "load.h5", "/observables/eps_transverse/value");
+  const auto t = dataset(d / "load.h5", "/particles/grains/position/time");
+  const auto g_load = dataset(d / "load.h5", "/observables/gamma/value");
+  const auto g_zero = dataset(d / "zero.h5", "/observables/gamma/value");
+  ASSERT_GT(exx.size(), 10u);
+  for (std::size_t k = 1; k < exx.size(); ++k) EXPECT_LT(exx[k], 0.0) << "t = " << t[k];
+  // Early on the transverse strain is tiny next to the axial one (it only grows through the packing).
+  EXPECT_LT(std::abs(etr[1]), 0.05 * std::abs(exx[1]));
+  const double gmax = *std::max_element(g_load.begin(), g_load.end());
+  for (double g : g_zero) EXPECT_LT(g, 0.01 * gmax);
+}
+
+TEST(CreepApp, AppliedEnthalpyIsNonIncreasingWithinTheStatedBound) {
+  const fs::path d = scratch();
+  ASSERT_EQ(run(base_args(d / "h.h5", 1e-2 * kP, 300)), 0);
+  const auto H = dataset(d / "h.h5", "/creepkit/series/enthalpy_applied/value");
+  const auto E = dataset(d / "h.h5", "/creepkit/series/eps_xx/value");
+  // H_app(n+1) − H_app(n) ≤ 1e−12 |H_app| + Ω_0 σ_ext ‖ΔE‖ (physics.md §5.1): the start-cell reference of
+  // σ̃_ext makes H_app exact only to O(E σ_ext). Ω_0 from the first box.
+  const auto edges = dataset(d / "h.h5", "/particles/grains/box/edges/value");
+  const double a = edges[0] * (edges[4] * edges[8] - edges[5] * edges[7]) - edges[1] * (edges[3] * edges[8] - edges[5] * edges[6]) +
+                   edges[2] * (edges[3] * edges[7] - edges[4] * edges[6]);
+  ASSERT_GT(H.size(), 5u);
+  for (std::size_t k = 1; k < H.size(); ++k)
+    EXPECT_LE(H[k] - H[k - 1], 1e-12 * std::abs(H[k]) + std::abs(a) * 1e-2 * kP * std::abs(E[k] - E[k - 1])) << k;
+  EXPECT_LT(H.back(), H.front());
+}
+
+TEST(CreepApp, HalvingTheTimeStepChangesGammaByLessThanOnePercent) {
+  const fs::path d = scratch();
+  auto a = base_args(d / "dt1.h5", 1e-2 * kP, 300);
+  auto b = base_args(d / "dt2.h5", 1e-2 * kP, 300);
+  a.insert(a.end(), {"--dt", "0.5"});
+  b.insert(b.end(), {"--dt", "0.25"});
+  ASSERT_EQ(run(a), 0);
+  ASSERT_EQ(run(b), 0);
+  const auto g1 = dataset(d / "dt1.h5", "/creepkit/series/gamma/value");
+  const auto g2 = dataset(d / "dt2.h5", "/creepkit/series/gamma/value");
+  ASSERT_EQ(g1.size(), g2.size());
+  const double gmax = *std::max_element(g2.begin(), g2.end());
+  for (std::size_t k = 0; k < g1.size(); ++k) EXPECT_LE(std::abs(g1[k] - g2[k]), 0.01 * gmax) << k;
+}
+
+TEST(CreepApp, IdenticalOnOneTwoAndFourThreads) {
+  const fs::path d = scratch();
+  for (const char* t : {"1", "2", "4"}) {
+    fs::path out = d / "t";
+    out += t;
+    out += ".h5";
+    auto args = base_args(out, 1e-2 * kP, 150);
+    args.insert(args.end(), {"--threads", t});
+    ASSERT_EQ(run(args), 0);
+  }
+  expect_same_state(d / "t1.h5.ckpt", d / "t2.h5.ckpt");
+  expect_same_state(d / "t1.h5.ckpt", d / "t4.h5.ckpt");
+  EXPECT_EQ(dataset(d / "t1.h5", "/particles/grains/position/value"), dataset(d / "t4.h5", "/particles/grains/position/value"));
+}
+
+TEST(CreepApp, ResumeAfterSigkillAndSigtermIsBitIdentical) {
+  const fs::path d = scratch();
+  ASSERT_EQ(run(base_args(d / "ref.h5", 1e-2 * kP, 300)), 0);
+  for (int sig : {SIGKILL, SIGTERM}) {
+    const fs::path out = d / ("run" + std::to_string(sig) + ".h5");
+    auto args = base_args(out, 1e-2 * kP, 300);
+    args.insert(args.end(), {"--checkpoint-every", "100steps", "--threads", "2"});
+    interrupt(args, fs::path(out.string() + ".ckpt"), sig);
+    EXPECT_EQ(io::read_int_dataset(out, "/particles/grains/position/step").size() > 0, true);
+    args.push_back("--resume");
+    ASSERT_EQ(run(args), 0) << "signal " << sig;
+    expect_same_state(d / "ref.h5.ckpt", fs::path(out.string() + ".ckpt"));
+    EXPECT_EQ(dataset(d / "ref.h5", "/particles/grains/position/value"), dataset(out, "/particles/grains/position/value"));
+    EXPECT_EQ(dataset(d / "ref.h5", "/creepkit/series/gamma/value"), dataset(out, "/creepkit/series/gamma/value"));
+    EXPECT_EQ(dataset(d / "ref.h5", "/observables/gamma/value"), dataset(out, "/observables/gamma/value"));
+  }
+}
+
+TEST(CreepApp, ResumeRefusesChangedOptions) {
+  const fs::path d = scratch();
+  auto args = base_args(d / "o.h5", 1e-2 * kP, 60);
+  ASSERT_EQ(run(args), 0);
+  auto changed = base_args(d / "o.h5", 2e-2 * kP, 60);
+  changed.push_back("--resume");
+  const fs::path err = d / "err.txt";
+  std::string cmd;
+  for (const auto& a : changed) cmd += a + " ";
+  const int rc = std::system((cmd + "2> " + err.string()).c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 1);
+  std::ifstream in(err);
+  std::string msg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(msg, ::testing::HasSubstr("option sigma_ext"));
+}

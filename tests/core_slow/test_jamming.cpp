@@ -1,0 +1,88 @@
+// Jamming by FIRE on H = U + P Ω (physics.md §4): convergence to σ_int = P I with vanishing forces and
+// moments, a true minimum (steepest descent cannot lower H), and the same packing on any thread count.
+#include "creepkit/core/dynamics/jamming.hpp"
+#include "creepkit/core/dynamics/random_sequential_addition.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <cmath>
+
+using namespace creepkit::core;
+
+namespace {
+State jammed(std::int64_t n, double P, std::uint64_t seed, JammingReport* rep = nullptr) {
+  const ContactModel m = ContactModel::octahedra();
+  RsaParams rp;
+  rp.n = n;
+  rp.seed = seed;
+  State x = random_sequential_addition(m.shapes[0], rp);
+  JammingParams jp;
+  jp.pressure = P;
+  jp.skin = 0.1;  // N = 64: the list radius must stay below w_min/2 (physics.md §1.4)
+  const JammingReport r = jam(x, m, jp);
+  if (rep) *rep = r;
+  return x;
+}
+}  // namespace
+
+class JammingAtPressure : public ::testing::TestWithParam<double> {};
+
+TEST_P(JammingAtPressure, ConvergesToIsotropicStressAtTheTarget) {
+  const double P = GetParam();
+  JammingReport rep;
+  const State x = jammed(64, P, 3, &rep);
+  ASSERT_TRUE(rep.converged);
+  EXPECT_LT(rep.enthalpy_final, rep.enthalpy_initial);
+  const ContactModel m = ContactModel::octahedra();
+  const Evaluation ev = evaluate_configuration(x, m);
+  // Independent residual computation from the evaluation.
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) EXPECT_NEAR(ev.sigma_int(a, b), a == b ? P : 0.0, 1e-5 * P) << a << b;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    EXPECT_LT(ev.force[i].norm(), 1e-5 * P);
+    EXPECT_LT(ev.moment[i].norm(), 1e-5 * P);
+  }
+  EXPECT_GT(ev.contacts_per_grain(), 6.0);  // a rigid, jammed packing
+  const double phi = 64 * m.shapes[0].volume() / x.cell.volume();
+  EXPECT_GT(phi, 0.6);
+  EXPECT_LT(phi, 0.95);
+}
+
+INSTANTIATE_TEST_SUITE_P(Pressures, JammingAtPressure, ::testing::Values(1e-3, 1e-4));
+
+TEST(Jamming, SteepestDescentFromTheResultLowersEnthalpyByLessThan1e10) {
+  const double P = 1e-3;
+  State x = jammed(64, P, 3);
+  const ContactModel m = ContactModel::octahedra();
+  const double H0 = enthalpy(x, m, P);
+  const double H1 = steepest_descent(x, m, P, 0.1, 10000, 0.1);
+  EXPECT_LE(H1, H0 * (1 + 1e-15));        // descent does not raise H
+  EXPECT_LT((H0 - H1) / std::abs(H0), 1e-10);  // and finds almost nothing left to relax
+}
+
+TEST(Jamming, SameSeedGivesTheSamePackingOnOneTwoAndFourThreads) {
+  std::vector<State> out;
+  for (int t : {1, 2, 4}) {
+    omp_set_num_threads(t);
+    out.push_back(jammed(64, 1e-3, 9));
+  }
+  omp_set_num_threads(1);
+  EXPECT_TRUE(out[0] == out[1]);
+  EXPECT_TRUE(out[0] == out[2]);
+}
+
+TEST(Jamming, FailsLoudlyAtTheStepCap) {
+  const ContactModel m = ContactModel::octahedra();
+  RsaParams rp;
+  rp.n = 64;
+  State x = random_sequential_addition(m.shapes[0], rp);
+  JammingParams jp;
+  jp.pressure = 1e-3;
+  jp.skin = 0.1;
+  jp.max_iterations = 50;
+  EXPECT_THAT([&] { jam(x, m, jp); },
+              ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("did not converge in 50 FIRE iterations")));
+}
