@@ -5,5 +5,8 @@ foreach(_f IN LISTS _src)
   add_executable(bench-${_name} ${_f})
   target_link_libraries(bench-${_name} PRIVATE creepkit::io creepkit::analysis benchmark::benchmark
                         creepkit_warnings)
+  if(TARGET creepkit_app_common)
+    target_link_libraries(bench-${_name} PRIVATE creepkit_app_common)   # bench_analyze times the app's job
+  endif()
   set_target_properties(bench-${_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endforeach()
