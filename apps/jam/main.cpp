@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
     double pressure = 0.0, phi0 = 0.3, modulus = 1.0;
     std::string shape = "octahedron", output, summary_path;
     core::JammingParams jp;
+    double fire_dt_max = 1.0;
+    std::int64_t rsa_attempts = 10000000;
     po::options_description desc("Options (reduced units: lengths d_p, stresses Y)");
     desc.add_options()                                                                               //
         ("n", po::value<std::int64_t>(&n)->required(), "number of grains")                           //
@@ -54,7 +56,9 @@ int main(int argc, char** argv) {
         ("tolerance", po::value<double>(&jp.tolerance)->default_value(1e-5), "force, moment and stress residuals relative to P")  //
         ("max-iterations", po::value<std::int64_t>(&jp.max_iterations)->default_value(2000000), "FIRE step cap (a failure when reached)")  //
         ("skin", po::value<double>(&jp.skin)->default_value(0.3), "neighbour-list skin [d_p] (small packings need <= 0.15)")  //
-        ("cell-mass", po::value<double>(&jp.cell_mass)->default_value(1.0), "FIRE mass of the cell DOFs");
+        ("cell-mass", po::value<double>(&jp.cell_mass)->default_value(1.0), "FIRE mass of the cell DOFs")  //
+        ("fire-dt-max", po::value<double>(&fire_dt_max)->default_value(1.0), "FIRE largest time step [sqrt(m/k_ref)]")  //
+        ("rsa-attempts", po::value<std::int64_t>(&rsa_attempts)->default_value(10000000), "RSA placement attempts per grain");
     app::add_common_options(desc, common);
     po::variables_map vm;
     po::positional_options_description pos;
@@ -63,6 +67,8 @@ int main(int argc, char** argv) {
       return 0;
     app::apply_threads(common.threads);
     jp.pressure = pressure;
+    jp.fire.dt_max = fire_dt_max * core::JammingParams::default_fire().dt_max;
+    jp.fire.dt_init = std::min(jp.fire.dt_init, jp.fire.dt_max);
     core::ContactModel model;
     model.shapes = {core::make_shape(shape)};
     model.law.modulus = modulus;
@@ -73,6 +79,7 @@ int main(int argc, char** argv) {
     rp.n = n;
     rp.phi = phi0;
     rp.seed = seed;
+    rp.max_attempts = rsa_attempts;
     core::State state = core::random_sequential_addition(model.shapes[0], rp);
     const bool tty = ::isatty(2) && !common.quiet;
     auto progress = [&](const core::JammingProgress& g) {
