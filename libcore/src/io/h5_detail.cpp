@@ -1,0 +1,336 @@
+#include "h5_detail.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+namespace creepkit::io::detail {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& what) { throw std::runtime_error(what); }
+
+void check(herr_t rc, const std::string& what) {
+  if (rc < 0) fail("HDF5 error: " + what);
+}
+
+hid_t checked(hid_t id, const std::string& what) {
+  if (id < 0) fail("HDF5 error: " + what);
+  return id;
+}
+
+H5Id vl_string_type() {
+  H5Id t(checked(H5Tcopy(H5T_C_S1), "H5Tcopy"));
+  check(H5Tset_size(t.get(), H5T_VARIABLE), "H5Tset_size");
+  check(H5Tset_cset(t.get(), H5T_CSET_UTF8), "H5Tset_cset");
+  return t;
+}
+
+H5Id scalar_space() { return H5Id(checked(H5Screate(H5S_SCALAR), "H5Screate")); }
+
+void write_attr_raw(hid_t obj, const std::string& name, hid_t type, hid_t space, const void* buf) {
+  if (H5Aexists(obj, name.c_str()) > 0) check(H5Adelete(obj, name.c_str()), "H5Adelete " + name);
+  H5Id a(checked(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), "H5Acreate " + name));
+  check(H5Awrite(a.get(), type, buf), "H5Awrite " + name);
+}
+
+H5Id fapl(bool locking) {
+  H5Id p(checked(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate"));
+  check(H5Pset_libver_bounds(p.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), "H5Pset_libver_bounds");
+  if (!locking) check(H5Pset_file_locking(p.get(), false, true), "H5Pset_file_locking");
+  return p;
+}
+
+}  // namespace
+
+void H5Id::reset() {
+  if (id_ >= 0) {
+    switch (H5Iget_type(id_)) {
+      case H5I_FILE: H5Fclose(id_); break;
+      case H5I_GROUP: H5Gclose(id_); break;
+      case H5I_DATASET: H5Dclose(id_); break;
+      case H5I_DATASPACE: H5Sclose(id_); break;
+      case H5I_DATATYPE: H5Tclose(id_); break;
+      case H5I_ATTR: H5Aclose(id_); break;
+      case H5I_GENPROP_LST: H5Pclose(id_); break;
+      default: H5Idec_ref(id_); break;
+    }
+  }
+  id_ = H5I_INVALID_HID;
+}
+
+void quiet_hdf5() {
+  static const bool done = [] {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    return true;
+  }();
+  (void)done;
+}
+
+bool has_hdf5_signature(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::array<char, 8> sig{};
+  if (!in.read(sig.data(), 8)) return false;
+  static constexpr std::array<char, 8> kSig = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  return sig == kSig;
+}
+
+H5Id open_file_read(const std::filesystem::path& path) {
+  quiet_hdf5();
+  if (!std::filesystem::exists(path)) fail(path.string() + ": no such file");
+  if (!has_hdf5_signature(path)) fail(path.string() + ": not an HDF5 file (no HDF5 signature)");
+  H5Id p = fapl(false);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, p.get());
+  if (f < 0) {  // already open in this process with other locking settings (e.g. by a writer)
+    H5Id q = fapl(true);
+    f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, q.get());
+  }
+  if (f < 0) fail(path.string() + ": cannot open HDF5 file for reading");
+  return H5Id(f);
+}
+
+H5Id open_file_rdwr(const std::filesystem::path& path) {
+  quiet_hdf5();
+  if (!std::filesystem::exists(path)) fail(path.string() + ": no such file");
+  H5Id p = fapl(true);
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, p.get());
+  if (f < 0) fail(path.string() + ": cannot open HDF5 file for writing (locked by another process, or not HDF5)");
+  return H5Id(f);
+}
+
+H5Id create_file(const std::filesystem::path& path) {
+  quiet_hdf5();
+  H5Id p = fapl(true);
+  const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, p.get());
+  if (f < 0) fail(path.string() + ": cannot create HDF5 file");
+  return H5Id(f);
+}
+
+bool exists(hid_t loc, const std::string& path) {
+  std::size_t pos = (!path.empty() && path[0] == '/') ? 1 : 0;
+  while (pos < path.size()) {
+    std::size_t next = path.find('/', pos);
+    if (next == std::string::npos) next = path.size();
+    if (next > pos) {
+      const std::string prefix = path.substr(0, next);
+      if (H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+      if (H5Oexists_by_name(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    }
+    pos = next + 1;
+  }
+  return true;
+}
+
+H5Id open_group(hid_t loc, const std::string& path, const std::string& file) {
+  if (!exists(loc, path)) fail(file + ": missing group " + path);
+  const hid_t g = H5Gopen2(loc, path.c_str(), H5P_DEFAULT);
+  if (g < 0) fail(file + ": " + path + " is not a group");
+  return H5Id(g);
+}
+
+H5Id open_dataset(hid_t loc, const std::string& path, const std::string& file) {
+  if (!exists(loc, path)) fail(file + ": missing dataset " + path);
+  const hid_t d = H5Dopen2(loc, path.c_str(), H5P_DEFAULT);
+  if (d < 0) fail(file + ": " + path + " is not a dataset");
+  return H5Id(d);
+}
+
+H5Id require_group(hid_t loc, const std::string& path) {
+  if (exists(loc, path)) return H5Id(checked(H5Gopen2(loc, path.c_str(), H5P_DEFAULT), "H5Gopen " + path));
+  H5Id lcpl(checked(H5Pcreate(H5P_LINK_CREATE), "H5Pcreate"));
+  check(H5Pset_create_intermediate_group(lcpl.get(), 1), "H5Pset_create_intermediate_group");
+  return H5Id(checked(H5Gcreate2(loc, path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), "H5Gcreate " + path));
+}
+
+std::vector<hsize_t> dims(hid_t dset) {
+  H5Id s(checked(H5Dget_space(dset), "H5Dget_space"));
+  const int nd = H5Sget_simple_extent_ndims(s.get());
+  if (nd < 0) fail("HDF5 error: H5Sget_simple_extent_ndims");
+  std::vector<hsize_t> d(static_cast<std::size_t>(nd));
+  if (nd > 0) H5Sget_simple_extent_dims(s.get(), d.data(), nullptr);
+  return d;
+}
+
+H5T_class_t type_class(hid_t dset) {
+  H5Id t(checked(H5Dget_type(dset), "H5Dget_type"));
+  return H5Tget_class(t.get());
+}
+
+std::size_t type_size(hid_t dset) {
+  H5Id t(checked(H5Dget_type(dset), "H5Dget_type"));
+  return H5Tget_size(t.get());
+}
+
+void write_attr(hid_t obj, const std::string& name, const std::string& value) {
+  H5Id t = vl_string_type();
+  H5Id s = scalar_space();
+  const char* p = value.c_str();
+  write_attr_raw(obj, name, t.get(), s.get(), &p);
+}
+
+void write_attr(hid_t obj, const std::string& name, std::int64_t value) {
+  H5Id s = scalar_space();
+  write_attr_raw(obj, name, H5T_NATIVE_INT64, s.get(), &value);
+}
+
+void write_attr(hid_t obj, const std::string& name, double value) {
+  H5Id s = scalar_space();
+  write_attr_raw(obj, name, H5T_NATIVE_DOUBLE, s.get(), &value);
+}
+
+void write_attr_int32(hid_t obj, const std::string& name, const std::vector<std::int32_t>& value) {
+  const hsize_t n = value.size();
+  H5Id s(checked(H5Screate_simple(1, &n, nullptr), "H5Screate_simple"));
+  write_attr_raw(obj, name, H5T_NATIVE_INT32, s.get(), value.data());
+}
+
+void write_attr_fixed_strings(hid_t obj, const std::string& name, const std::vector<std::string>& value) {
+  std::size_t len = 1;
+  for (const auto& v : value) len = std::max(len, v.size() + 1);
+  H5Id t(checked(H5Tcopy(H5T_C_S1), "H5Tcopy"));
+  check(H5Tset_size(t.get(), len), "H5Tset_size");
+  check(H5Tset_strpad(t.get(), H5T_STR_NULLTERM), "H5Tset_strpad");
+  check(H5Tset_cset(t.get(), H5T_CSET_ASCII), "H5Tset_cset");
+  std::vector<char> buf(len * value.size(), '\0');
+  for (std::size_t k = 0; k < value.size(); ++k) std::memcpy(&buf[k * len], value[k].data(), value[k].size());
+  const hsize_t n = value.size();
+  H5Id s(checked(H5Screate_simple(1, &n, nullptr), "H5Screate_simple"));
+  write_attr_raw(obj, name, t.get(), s.get(), buf.data());
+}
+
+bool has_attr(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }
+
+std::string read_attr_string(hid_t obj, const std::string& name) {
+  H5Id a(checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "H5Aopen " + name));
+  H5Id ft(checked(H5Aget_type(a.get()), "H5Aget_type"));
+  if (H5Tget_class(ft.get()) != H5T_STRING) fail("attribute " + name + " is not a string");
+  if (H5Tis_variable_str(ft.get()) > 0) {
+    H5Id mt = vl_string_type();
+    H5Id s(checked(H5Aget_space(a.get()), "H5Aget_space"));
+    const hssize_t n = H5Sget_simple_extent_npoints(s.get());
+    std::vector<char*> p(static_cast<std::size_t>(std::max<hssize_t>(n, 1)), nullptr);
+    check(H5Aread(a.get(), mt.get(), p.data()), "H5Aread " + name);
+    std::string out = p[0] ? p[0] : "";
+    H5Dvlen_reclaim(mt.get(), s.get(), H5P_DEFAULT, p.data());
+    return out;
+  }
+  const std::size_t len = H5Tget_size(ft.get());
+  H5Id s(checked(H5Aget_space(a.get()), "H5Aget_space"));
+  const hssize_t n = H5Sget_simple_extent_npoints(s.get());
+  std::vector<char> buf(len * static_cast<std::size_t>(std::max<hssize_t>(n, 1)) + 1, '\0');
+  check(H5Aread(a.get(), ft.get(), buf.data()), "H5Aread " + name);
+  return std::string(buf.data(), strnlen(buf.data(), len));
+}
+
+std::int64_t read_attr_int(hid_t obj, const std::string& name) {
+  H5Id a(checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "H5Aopen " + name));
+  std::int64_t v = 0;
+  check(H5Aread(a.get(), H5T_NATIVE_INT64, &v), "H5Aread " + name);
+  return v;
+}
+
+double read_attr_double(hid_t obj, const std::string& name) {
+  H5Id a(checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "H5Aopen " + name));
+  double v = 0;
+  check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v), "H5Aread " + name);
+  return v;
+}
+
+H5Id create_appendable(hid_t loc, const std::string& name, hid_t type, const std::vector<hsize_t>& row,
+                       hsize_t chunk_rows, int deflate) {
+  std::vector<hsize_t> cur{0}, max{H5S_UNLIMITED}, chunk{std::max<hsize_t>(chunk_rows, 1)};
+  for (hsize_t r : row) {
+    cur.push_back(r);
+    max.push_back(r);
+    chunk.push_back(std::max<hsize_t>(r, 1));
+  }
+  const int nd = static_cast<int>(cur.size());
+  H5Id space(checked(H5Screate_simple(nd, cur.data(), max.data()), "H5Screate_simple " + name));
+  H5Id dcpl(checked(H5Pcreate(H5P_DATASET_CREATE), "H5Pcreate"));
+  check(H5Pset_chunk(dcpl.get(), nd, chunk.data()), "H5Pset_chunk " + name);
+  if (deflate > 0) {
+    check(H5Pset_shuffle(dcpl.get()), "H5Pset_shuffle");
+    check(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(deflate)), "H5Pset_deflate");
+  }
+  H5Id lcpl(checked(H5Pcreate(H5P_LINK_CREATE), "H5Pcreate"));
+  check(H5Pset_create_intermediate_group(lcpl.get(), 1), "H5Pset_create_intermediate_group");
+  return H5Id(checked(H5Dcreate2(loc, name.c_str(), type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
+                      "H5Dcreate " + name));
+}
+
+void write_rows(hid_t dset, hid_t memtype, const void* buf, hsize_t start, hsize_t n_rows) {
+  std::vector<hsize_t> d = dims(dset);
+  if (d[0] < start + n_rows) {
+    d[0] = start + n_rows;
+    check(H5Dset_extent(dset, d.data()), "H5Dset_extent");
+  }
+  if (n_rows == 0) return;
+  H5Id fs(checked(H5Dget_space(dset), "H5Dget_space"));
+  std::vector<hsize_t> off(d.size(), 0), cnt = d;
+  off[0] = start;
+  cnt[0] = n_rows;
+  check(H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, off.data(), nullptr, cnt.data(), nullptr), "select");
+  H5Id ms(checked(H5Screate_simple(static_cast<int>(cnt.size()), cnt.data(), nullptr), "H5Screate_simple"));
+  check(H5Dwrite(dset, memtype, ms.get(), fs.get(), H5P_DEFAULT, buf), "H5Dwrite");
+}
+
+bool read_rows(hid_t dset, hid_t memtype, void* buf, hsize_t start, hsize_t n_rows) {
+  std::vector<hsize_t> d = dims(dset);
+  if (d.empty()) {  // scalar dataset
+    return start == 0 && n_rows == 1 && H5Dread(dset, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0;
+  }
+  if (start + n_rows > d[0]) return false;
+  if (n_rows == 0) return true;
+  H5Id fs(H5Dget_space(dset));
+  if (!fs.valid()) return false;
+  std::vector<hsize_t> off(d.size(), 0), cnt = d;
+  off[0] = start;
+  cnt[0] = n_rows;
+  if (H5Sselect_hyperslab(fs.get(), H5S_SELECT_SET, off.data(), nullptr, cnt.data(), nullptr) < 0) return false;
+  H5Id ms(H5Screate_simple(static_cast<int>(cnt.size()), cnt.data(), nullptr));
+  if (!ms.valid()) return false;
+  return H5Dread(dset, memtype, ms.get(), fs.get(), H5P_DEFAULT, buf) >= 0;
+}
+
+void set_rows(hid_t dset, hsize_t n_rows) {
+  std::vector<hsize_t> d = dims(dset);
+  d[0] = n_rows;
+  check(H5Dset_extent(dset, d.data()), "H5Dset_extent");
+}
+
+void write_string_dataset(hid_t loc, const std::string& name, const std::string& value) {
+  H5Id t = vl_string_type();
+  H5Id s = scalar_space();
+  H5Id d(checked(H5Dcreate2(loc, name.c_str(), t.get(), s.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                 "H5Dcreate " + name));
+  const char* p = value.c_str();
+  check(H5Dwrite(d.get(), t.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "H5Dwrite " + name);
+}
+
+std::string read_string_dataset(hid_t dset) {
+  H5Id ft(checked(H5Dget_type(dset), "H5Dget_type"));
+  if (H5Tget_class(ft.get()) != H5T_STRING) fail("dataset is not a string");
+  H5Id s(checked(H5Dget_space(dset), "H5Dget_space"));
+  if (H5Sget_simple_extent_npoints(s.get()) != 1) fail("string dataset is not scalar");
+  if (H5Tis_variable_str(ft.get()) > 0) {
+    H5Id mt = vl_string_type();
+    char* p = nullptr;
+    check(H5Dread(dset, mt.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "H5Dread string");
+    std::string out = p ? p : "";
+    H5Dvlen_reclaim(mt.get(), s.get(), H5P_DEFAULT, &p);
+    return out;
+  }
+  const std::size_t len = H5Tget_size(ft.get());
+  std::vector<char> buf(len + 1, '\0');
+  check(H5Dread(dset, ft.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "H5Dread string");
+  return std::string(buf.data(), strnlen(buf.data(), len));
+}
+
+void hard_link(hid_t loc, const std::string& target, const std::string& link) {
+  check(H5Lcreate_hard(loc, target.c_str(), loc, link.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+        "H5Lcreate_hard " + link + " -> " + target);
+}
+
+}  // namespace creepkit::io::detail
