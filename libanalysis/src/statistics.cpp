@@ -1,5 +1,6 @@
 #include "creepkit/analysis/statistics.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -23,6 +24,22 @@ double masked_mean(std::span<const double> x, std::span<const std::uint8_t> vali
     }
   if (n == 0) throw std::invalid_argument("masked_mean: no valid entries");
   return s / static_cast<double>(n);
+}
+
+MeanStd masked_mean_std(std::span<const double> x, std::span<const std::uint8_t> valid) {
+  check_sizes(x, valid, "masked_mean_std");
+  MeanStd r;
+  r.mean = masked_mean(x, valid);
+  double m2 = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (valid[i]) {
+      const double y = x[i] - r.mean;
+      m2 += y * y;
+      ++r.n;
+    }
+  if (r.n < 2) throw std::invalid_argument("masked_mean_std: needs at least 2 valid entries, got " + std::to_string(r.n));
+  r.std = std::sqrt(m2 / static_cast<double>(r.n - 1));
+  return r;
 }
 
 double non_gaussian_alpha(std::span<const double> x, std::span<const std::uint8_t> valid) {

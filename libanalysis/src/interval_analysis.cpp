@@ -1,0 +1,51 @@
+#include "creepkit/analysis/interval_analysis.hpp"
+
+#include "creepkit/analysis/statistics.hpp"
+
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace creepkit::analysis {
+
+IntervalStatistics interval_statistics(const PairedFrames& frames, const AffineFitResult& fit,
+                                       const IntervalOptions& options) {
+  IntervalStatistics st;
+  st.n_grains = static_cast<std::int64_t>(fit.size());
+  st.n_invalid = fit.n_invalid;
+  if (st.n_grains - st.n_invalid < 2)
+    throw std::invalid_argument("interval_statistics: frame pair (step " + std::to_string(frames.step_a) + ", step " +
+                                std::to_string(frames.step_b) + ") has " + std::to_string(st.n_invalid) + " of " +
+                                std::to_string(st.n_grains) +
+                                " grains with an invalid affine fit (fewer than 3 non-coplanar neighbours); "
+                                "with --neighbors cutoff, increase the cutoff");
+  st.mean_D2 = masked_mean(fit.D2, fit.valid);
+  st.mean_gamma = masked_mean(fit.gamma, fit.valid);
+  const MeanStd ms = masked_mean_std(fit.eps_xx, fit.valid);
+  st.mean_eps_xx = ms.mean;
+  st.std_eps_xx = ms.std;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (ms.std > 0.0) {
+    st.alpha_eps_xx = non_gaussian_alpha(fit.eps_xx, fit.valid);
+    st.pdf = density_histogram(fit.eps_xx, fit.valid, options.pdf_bins, options.pdf_half_width);
+    st.gauss = fit_gaussian(st.pdf);
+    st.pdf_ok = true;
+  } else {
+    st.alpha_eps_xx = nan;
+    st.gauss.mu = st.gauss.w = st.gauss.rms = nan;
+  }
+  st.rates = mean_rates(frames, fit);
+  return st;
+}
+
+IntervalAnalysis analyze_interval(const core::Frame& a, const core::Frame& b, const IntervalOptions& options) {
+  IntervalAnalysis r;
+  r.frames = pair_frames(a, b);
+  r.neighbors = options.neighbors == NeighborSource::kContacts ? neighbors_from_contacts(a, r.frames)
+                                                               : neighbors_within(r.frames, options.cutoff);
+  r.fit = fit_affine(r.neighbors, r.frames, options.fit);
+  r.stats = interval_statistics(r.frames, r.fit, options);
+  return r;
+}
+
+}  // namespace creepkit::analysis
