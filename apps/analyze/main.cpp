@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
          "C_gamma(r): fft (FFT grid + direct near field) | direct (exact pair sum, O(N^2)) | none")  //
         ("grid-spacing", po::value<double>(&o.grid_spacing)->default_value(0.125), "FFT grid spacing bound [d_p]")  //
         ("bin-width", po::value<double>(&o.bin_width)->default_value(0.25), "C(r) bin width [d_p]")  //
-        ("r-direct", po::value<double>(&o.r_direct)->default_value(3.0), "below this, C(r) by direct pair sum [d_p]")  //
+        ("r-direct", po::value<double>(&o.r_direct)->default_value(4.0),
+         "below this, C(r) by the exact direct pair sum [d_p]; keep >= 2 x neighbour range + 0.5 (docs/physics-choices.md)")  //
         ("rmax", po::value<double>(&o.r_max)->default_value(0.0),
          "C(r) range [d_p]; 0 = the smallest w_min/2 over the analysed pairs")  //
         ("pdf-bins", po::value<int>(&o.pdf_bins)->default_value(60), "histogram bins of eps_xx over [m-5s, m+5s]")  //
