@@ -179,6 +179,12 @@ int main(int argc, char** argv) {
     out["pressure"] = ev.pressure;
     out["max_overlap_volume"] = ev.max_overlap_volume;
     out["packing_fraction"] = n * model.shapes.front().volume() / state.cell.volume();
+    if (full) {
+      json types = json::object();
+      for (int k = 1; k < ck::kNumContactTypes; ++k)
+        types[std::string(ck::to_string(static_cast<ck::ContactType>(k)))] = ev.contact_type_counts[static_cast<std::size_t>(k)];
+      out["contact_types"] = types;
+    }
     out["source"] = source;
     std::cout << out.dump(2) << "\n";
     return 0;

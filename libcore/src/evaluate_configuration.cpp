@@ -1,0 +1,284 @@
+#include "creepkit/core/contact/evaluate.hpp"
+
+#include "creepkit/core/pair_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace creepkit::core {
+namespace {
+
+constexpr std::int64_t kSumBlock = 256;       // grains per fixed summation block
+constexpr std::int64_t kChunk = 32;           // grains per dynamic-schedule chunk (load balance only)
+constexpr std::int64_t kParallelMin = 1024;   // below this many grains, loops run serially
+
+std::string fmt(double x) {
+  std::ostringstream os;
+  os.precision(17);
+  os << x;
+  return os.str();
+}
+
+void zero_partial(detail::GrainPartial& p) {
+  p.energy = 0.0;
+  p.virial.setZero();
+  p.vmax = 0.0;
+  p.n_contacts = 0;
+  p.n_errors = 0;
+  p.flags_or = 0;
+  p.types.fill(0);
+}
+
+void add_partial(detail::GrainPartial& a, const detail::GrainPartial& b) {
+  a.energy += b.energy;
+  a.virial += b.virial;
+  a.vmax = std::max(a.vmax, b.vmax);
+  a.n_contacts += b.n_contacts;
+  a.n_errors += b.n_errors;
+  a.flags_or |= b.flags_or;
+  for (int k = 0; k < kNumContactTypes; ++k) a.types[static_cast<std::size_t>(k)] += b.types[static_cast<std::size_t>(k)];
+}
+
+}  // namespace
+
+ContactModel ContactModel::octahedra(double d_p, double modulus) {
+  ContactModel m;
+  m.shapes.push_back(make_octahedron(d_p));
+  m.law.modulus = modulus;
+  m.law.normalising_volume = m.shapes.front().volume();
+  m.validate();
+  return m;
+}
+
+double ContactModel::interaction_range() const {
+  double rmax = 0.0;
+  for (const ConvexPolyhedron& s : shapes) rmax = std::max(rmax, s.circumradius());
+  return 2.0 * rmax;
+}
+
+void ContactModel::validate() const {
+  if (shapes.empty()) throw std::invalid_argument("ContactModel: no shape (need one per species)");
+  law.validate();
+}
+
+void evaluate_configuration(const State& state, const ContactModel& model, const NeighborList& nl,
+                            Evaluation& out, EvaluationWorkspace& ws, const EvaluationOptions& options) {
+  model.validate();
+  state.validate(static_cast<std::int32_t>(model.shapes.size()));
+  const std::int64_t n = static_cast<std::int64_t>(state.size());
+  if (!nl.built() || nl.size() != n)
+    throw std::invalid_argument("evaluate_configuration: neighbour list " +
+                                std::string(nl.built() ? "built for N = " + std::to_string(nl.size()) : "not built") +
+                                ", state has N = " + std::to_string(n) + " (call NeighborList::update first)");
+  if (nl.interaction_range() < model.interaction_range())
+    throw std::invalid_argument("evaluate_configuration: neighbour-list interaction range " +
+                                fmt(nl.interaction_range()) + " [d_p] < contact range 2 R_max = " +
+                                fmt(model.interaction_range()) + " [d_p]");
+  if (options.check_neighbor_list && nl.needs_rebuild(state.cell, state.s))
+    throw std::invalid_argument("evaluate_configuration: neighbour list is stale for this state (a grain moved "
+                                "by more than the allowed drift " + fmt(nl.allowed_drift(state.cell)) +
+                                " [d_p] since the last build; call NeighborList::update first)");
+  // Minimum image must be exact for every interacting pair.
+  state.cell.check_cutoff(model.interaction_range(), "contact range 2 R_max");
+
+  const Eigen::Matrix3d& h = state.cell.h();
+  const std::vector<std::int64_t>& half_off = nl.half_offsets();
+  const std::vector<std::int32_t>& half_j = nl.half_j();
+  const std::vector<std::int64_t>& full_off = nl.full_offsets();
+  const std::vector<std::int32_t>& full_idx = nl.full_indices();
+  const std::vector<std::int64_t>& f2h = nl.full_to_half();
+  const std::int64_t npairs = nl.n_pairs();
+  const bool par = n >= kParallelMin;
+
+  // ---- per-grain geometry, once per evaluation ---------------------------------------------------------
+  ws.geometry.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static) if (par)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    ws.geometry[k] = make_grain_geometry(model.shapes[static_cast<std::size_t>(state.species_of(k))], state.q[k]);
+  }
+
+  // ---- pairs: each half-list pair once, by the owner of row i -------------------------------------------
+  ws.contact_of_pair.resize(static_cast<std::size_t>(npairs));
+  ws.slots.resize(static_cast<std::size_t>(npairs));
+  ws.slot_volume.resize(static_cast<std::size_t>(npairs));
+  ws.slot_energy.resize(static_cast<std::size_t>(npairs));
+  ws.slot_d.resize(static_cast<std::size_t>(npairs));
+  ws.slot_type.resize(static_cast<std::size_t>(npairs));
+  ws.partial.resize(static_cast<std::size_t>(n));
+  const bool classify = options.classify_contacts;
+  const ContactLaw law = model.law;
+#pragma omp parallel for schedule(dynamic, kChunk) if (par)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const std::size_t ui = static_cast<std::size_t>(i);
+    detail::GrainPartial& part = ws.partial[ui];
+    zero_partial(part);
+    const GrainGeometry& gi = ws.geometry[ui];
+    const Eigen::Vector3d& si = state.s[ui];
+    std::int64_t slot = half_off[ui];
+    for (std::int64_t p = half_off[ui]; p < half_off[ui + 1]; ++p) {
+      const std::size_t up = static_cast<std::size_t>(p);
+      const std::size_t uj = static_cast<std::size_t>(half_j[up]);
+      const GrainGeometry& gj = ws.geometry[uj];
+      const Eigen::Vector3d d = h * detail::wrapped_difference(si, state.s[uj]);  // = h (Δs − round Δs)
+      const double rsum = gi.circumradius + gj.circumradius;
+      ws.contact_of_pair[up] = -1;
+      if (!(d.squaredNorm() < rsum * rsum)) continue;  // circumspheres apart (NaN-safe: NaN goes on)
+      const PairResult r = evaluate_pair(gi, gj, d, law, classify);
+      const bool err = (r.flags & kPairErrorMask) != 0;
+      part.flags_or |= r.flags;
+      if (err) ++part.n_errors;
+      if (!(r.volume > 0.0) && !err) continue;
+      const std::size_t us = static_cast<std::size_t>(slot);
+      ws.contact_of_pair[up] = static_cast<std::int32_t>(slot);
+      ws.slots[us] = detail::ContactSlot{r.force_i, r.moment_i, r.moment_j, r.flags};
+      ws.slot_volume[us] = r.volume;
+      ws.slot_energy[us] = r.energy;
+      ws.slot_d[us] = d;
+      ws.slot_type[us] = static_cast<std::uint8_t>(r.type);
+      ++slot;
+      if (r.volume > 0.0) {
+        part.energy += r.energy;
+        part.virial.noalias() -= r.force_i * d.transpose();  // F_{i←j} ⊗ (r_i − r_j)
+        part.vmax = std::max(part.vmax, r.volume);
+        ++part.n_contacts;
+        ++part.types[static_cast<std::size_t>(r.type)];
+      }
+    }
+  }
+
+  // ---- gather per grain over the full list, ascending j -----------------------------------------------
+  out.force.resize(static_cast<std::size_t>(n));
+  out.lattice_force.resize(static_cast<std::size_t>(n));
+  out.moment.resize(static_cast<std::size_t>(n));
+  out.contact_count.resize(static_cast<std::size_t>(n));
+  out.grain_flags.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(dynamic, kChunk) if (par)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const std::size_t ui = static_cast<std::size_t>(i);
+    Eigen::Vector3d F = Eigen::Vector3d::Zero();
+    Eigen::Vector3d M = Eigen::Vector3d::Zero();
+    std::int32_t nc = 0;
+    std::uint8_t flags = kGrainOk;
+    for (std::int64_t e = full_off[ui]; e < full_off[ui + 1]; ++e) {
+      const std::size_t ue = static_cast<std::size_t>(e);
+      const std::int32_t c = ws.contact_of_pair[static_cast<std::size_t>(f2h[ue])];
+      if (c < 0) continue;
+      const detail::ContactSlot& sl = ws.slots[static_cast<std::size_t>(c)];
+      if (full_idx[ue] > i) {
+        F += sl.force;
+        M += sl.moment_i;
+      } else {
+        F -= sl.force;
+        M += sl.moment_j;
+      }
+      if (ws.slot_volume[static_cast<std::size_t>(c)] > 0.0) ++nc;
+      if ((sl.flags & kPairErrorMask) != 0) flags |= kGrainPairError;
+    }
+    if (!F.allFinite() || !M.allFinite()) flags |= kGrainNonFinite;
+    out.force[ui] = F;
+    out.lattice_force[ui] = h.transpose() * F;
+    out.moment[ui] = M;
+    out.contact_count[ui] = nc;
+    out.grain_flags[ui] = flags;
+  }
+
+  // ---- global sums: fixed blocks of grains, blocks added serially ---------------------------------------
+  const std::int64_t nblocks = (n + kSumBlock - 1) / kSumBlock;
+  std::vector<detail::GrainPartial> block(static_cast<std::size_t>(nblocks));
+  std::vector<Eigen::Vector3d> block_f(static_cast<std::size_t>(nblocks)), block_m(static_cast<std::size_t>(nblocks));
+  std::vector<std::int64_t> block_flagged(static_cast<std::size_t>(nblocks));
+#pragma omp parallel for schedule(static) if (par)
+  for (std::int64_t b = 0; b < nblocks; ++b) {
+    const std::size_t ub = static_cast<std::size_t>(b);
+    zero_partial(block[ub]);
+    Eigen::Vector3d f = Eigen::Vector3d::Zero(), m = Eigen::Vector3d::Zero();
+    std::int64_t flagged = 0;
+    for (std::int64_t i = b * kSumBlock; i < std::min(n, (b + 1) * kSumBlock); ++i) {
+      const std::size_t ui = static_cast<std::size_t>(i);
+      add_partial(block[ub], ws.partial[ui]);
+      f += out.force[ui];
+      m += out.moment[ui];
+      if (out.grain_flags[ui] != kGrainOk) ++flagged;
+    }
+    block_f[ub] = f;
+    block_m[ub] = m;
+    block_flagged[ub] = flagged;
+  }
+  detail::GrainPartial total;
+  zero_partial(total);
+  out.net_force.setZero();
+  out.net_moment.setZero();
+  out.n_flagged_grains = 0;
+  for (std::int64_t b = 0; b < nblocks; ++b) {
+    const std::size_t ub = static_cast<std::size_t>(b);
+    add_partial(total, block[ub]);
+    out.net_force += block_f[ub];
+    out.net_moment += block_m[ub];
+    out.n_flagged_grains += block_flagged[ub];
+  }
+  const double omega = state.cell.volume();
+  out.energy = total.energy;
+  out.sigma_c = total.virial / omega;
+  out.sigma_int = 0.5 * (out.sigma_c + out.sigma_c.transpose());
+  out.sigma_int_lattice = state.cell.stress_to_lattice(out.sigma_int);
+  out.pressure = out.sigma_int.trace() / 3.0;
+  out.n_pairs_tested = npairs;
+  out.n_contacts = total.n_contacts;
+  out.contact_type_counts = total.types;
+  out.max_overlap_volume = total.vmax;
+  out.n_pair_errors = total.n_errors;
+  out.pair_flags = total.flags_or;
+
+  // ---- contact list: per-row prefix over the slots, filled in parallel ---------------------------------
+  out.contacts.clear();
+  if (options.collect_contacts) {
+    std::vector<std::int64_t> first(static_cast<std::size_t>(n) + 1, 0);
+    for (std::int64_t i = 0; i < n; ++i) first[static_cast<std::size_t>(i) + 1] = first[static_cast<std::size_t>(i)] + ws.partial[static_cast<std::size_t>(i)].n_contacts;
+    out.contacts.resize(static_cast<std::size_t>(first.back()));
+#pragma omp parallel for schedule(dynamic, kChunk) if (par)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::size_t ui = static_cast<std::size_t>(i);
+      std::int64_t k = first[ui];
+      for (std::int64_t p = half_off[ui]; p < half_off[ui + 1]; ++p) {
+        const std::int32_t c = ws.contact_of_pair[static_cast<std::size_t>(p)];
+        if (c < 0) continue;
+        const std::size_t uc = static_cast<std::size_t>(c);
+        if (!(ws.slot_volume[uc] > 0.0)) continue;
+        ContactRecord& rec = out.contacts[static_cast<std::size_t>(k++)];
+        rec.i = i;
+        rec.j = half_j[static_cast<std::size_t>(p)];
+        rec.volume = ws.slot_volume[uc];
+        rec.energy = ws.slot_energy[uc];
+        rec.d = ws.slot_d[uc];
+        rec.force = ws.slots[uc].force;
+        rec.moment_i = ws.slots[uc].moment_i;
+        rec.moment_j = ws.slots[uc].moment_j;
+        rec.type = static_cast<ContactType>(ws.slot_type[uc]);
+        rec.flags = ws.slots[uc].flags;
+      }
+    }
+  }
+}
+
+Evaluation evaluate_configuration(const State& state, const ContactModel& model, const NeighborList& nl,
+                                  const EvaluationOptions& options) {
+  Evaluation out;
+  EvaluationWorkspace ws;
+  evaluate_configuration(state, model, nl, out, ws, options);
+  return out;
+}
+
+Evaluation evaluate_configuration(const State& state, const ContactModel& model, const EvaluationOptions& options) {
+  model.validate();
+  NeighborList nl(model.interaction_range(), 0.0);
+  nl.build(state.cell, state.s);
+  EvaluationOptions opt = options;
+  opt.check_neighbor_list = false;  // just built for exactly this state (with skin 0 it is never "valid")
+  return evaluate_configuration(state, model, nl, opt);
+}
+
+}  // namespace creepkit::core
