@@ -42,7 +42,7 @@ void scaled_force(const State& x, const Evaluation& ev, const ContactModel& m, d
     for (int c = 0; c < 3; ++c) f[6 * n + 3 * r + c] = fc(r, c);
 }
 
-void apply_displacement(State& x, const ContactModel& m, const Eigen::VectorXd& dx) {
+void apply_displacement(State& x, const ContactModel& m, const Eigen::VectorXd& dx, CellUpdate mode) {
   const auto n = static_cast<Eigen::Index>(x.size());
   const Eigen::Matrix3d hi = x.cell.h_inv();
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -60,7 +60,10 @@ void apply_displacement(State& x, const ContactModel& m, const Eigen::VectorXd& 
   de = (0.5 * (de + de.transpose())).eval();
   const Eigen::Matrix3d a = Eigen::Matrix3d::Identity() + de;
   const Eigen::Matrix3d& h = x.cell.h();
-  x.cell = Cell::from_metric(h * a * a * h);
+  if (mode == CellUpdate::kAffine)
+    x.cell = Cell::from_h(a * h);
+  else
+    x.cell = Cell::from_metric(h * a * a * h);
 }
 
 }  // namespace
@@ -137,9 +140,14 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p,
                                ", stress " + num(res.stress) + " (relative to P; tolerance " + num(p.tolerance) + ")");
     scaled_force(x, ev, m, p.pressure, f);
     const Eigen::VectorXd dx = fire_iteration(fire, f, inv_mass, p.fire);
-    apply_displacement(x, m, dx);
+    apply_displacement(x, m, dx, p.cell_update);
     x.step += 1;
     evaluate();
+  }
+  if (!x.cell.is_symmetric_gauge(0.0)) {
+    rotate_to_symmetric_gauge(x);
+    evaluate();
+    rep.residuals = jamming_residuals(ev, p.pressure);
   }
   rep.enthalpy_final = ev.energy + p.pressure * x.cell.volume();
   rep.fire_restarts = fire.n_restarts;
@@ -155,7 +163,16 @@ double enthalpy(const State& x, const ContactModel& m, double P) {
   return ev.energy + P * x.cell.volume();
 }
 
-double steepest_descent(State& x, const ContactModel& m, double P, double step, std::int64_t iterations, double skin) {
+void rotate_to_symmetric_gauge(State& x) {
+  const Cell sym = x.cell.symmetric_gauge();
+  const Eigen::Matrix3d R = sym.h() * x.cell.h_inv();
+  const Eigen::Quaterniond qr(R);
+  for (auto& q : x.q) q = (qr * q).normalized();
+  x.cell = sym;
+}
+
+double steepest_descent(State& x, const ContactModel& m, double P, double step, std::int64_t iterations, double skin,
+                        CellUpdate mode) {
   NeighborList nl(m.interaction_range(), skin);
   Evaluation ev;
   EvaluationWorkspace ws;
@@ -169,7 +186,7 @@ double steepest_descent(State& x, const ContactModel& m, double P, double step, 
     evaluate_configuration(x, m, nl, ev, ws, eo);
     check_evaluation_finite(ev, x);
     scaled_force(x, ev, m, P, f);
-    apply_displacement(x, m, step * f);
+    apply_displacement(x, m, step * f, mode);
   }
   nl.update(x.cell, x.s);
   evaluate_configuration(x, m, nl, ev, ws, eo);

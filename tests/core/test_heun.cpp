@@ -154,3 +154,23 @@ TEST(Heun, FailsClearlyWhenTheMetricLosesDefiniteness) {
               ::testing::ThrowsMessage<std::domain_error>(::testing::HasSubstr("non-positive cell")));
   EXPECT_THROW(heun_step(x, -1.0, law, ws), std::invalid_argument);
 }
+
+#include "creepkit/core/contact/evaluate.hpp"
+#include "creepkit/core/dynamics/jamming.hpp"
+
+TEST(RotateToSymmetricGauge, IsARigidRotationThatKeepsTheEnergy) {
+  State x = small_state(30, 21);
+  Matrix3d h;
+  h << 5.0, 0.7, 0.2, 0.1, 5.2, 0.4, -0.3, 0.2, 4.9;
+  x.cell = Cell::from_h(h);
+  const ContactModel m = ContactModel::octahedra();
+  const Evaluation before = evaluate_configuration(x, m);
+  State y = x;
+  rotate_to_symmetric_gauge(y);
+  EXPECT_TRUE(y.cell.is_symmetric_gauge(0.0));
+  EXPECT_LT((y.cell.metric() - x.cell.metric()).norm(), 1e-12 * x.cell.metric().norm());
+  const Evaluation after = evaluate_configuration(y, m);
+  ASSERT_GT(before.energy, 0.0);
+  EXPECT_NEAR(after.energy, before.energy, 1e-12 * before.energy);
+  EXPECT_NEAR(after.pressure, before.pressure, 1e-12 * std::abs(before.pressure));
+}

@@ -36,6 +36,7 @@ TEST_P(JammingAtPressure, ConvergesToIsotropicStressAtTheTarget) {
   const State x = jammed(64, P, 3, &rep);
   ASSERT_TRUE(rep.converged);
   EXPECT_LT(rep.enthalpy_final, rep.enthalpy_initial);
+  EXPECT_TRUE(x.cell.is_symmetric_gauge(0.0));  // handed to the dynamics in the symmetric gauge
   const ContactModel m = ContactModel::octahedra();
   const Evaluation ev = evaluate_configuration(x, m);
   // Independent residual computation from the evaluation.

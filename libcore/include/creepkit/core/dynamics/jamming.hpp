@@ -20,12 +20,25 @@
 
 namespace creepkit::core {
 
+/// How a cell step Δε is applied during the minimisation.
+enum class CellUpdate {
+  /// h ← (I+Δε) h at fixed s: exactly the affine map whose energy gradient is −Ω(σ_c − P I), so FIRE's
+  /// force and step agree. h leaves the symmetric gauge during the minimisation; at the end the packing
+  /// is rotated rigidly (positions through s, orientations q ← R q with R = sqrtm(g) h⁻¹) into it.
+  kAffine,
+  /// g ← h (I+Δε)² h, h ← sqrtm(g) at fixed s (physics.md §4.2 as written): stays in the symmetric gauge,
+  /// but each step also rotates the positions by O(anisotropy × Δε) relative to the orientations, which
+  /// the force does not account for (docs/physics-choices.md).
+  kSymmetricGauge,
+};
+
 struct JammingParams {
   double pressure = 1e-4;             ///< target P [Y] (> 0)
   double tolerance = 1e-5;            ///< residual tolerance relative to P (physics.md §4.4)
   std::int64_t max_iterations = 2000000;  ///< step cap; reaching it is a failure
   double cell_mass = 1.0;             ///< m_c of the cell DOFs (grain masses are 1)
   double skin = 0.3;                  ///< neighbour-list skin [d_p]
+  CellUpdate cell_update = CellUpdate::kAffine;
   FireParams fire = default_fire();   ///< Δt in units of sqrt(m/k_ref), k_ref = Y A_f²/V_p (set by default_fire)
   /// FIRE defaults of physics.md §4.2 with Δt_init = 0.1, Δt_max = 1 in sqrt(m/k_ref) units for octahedra
   /// (k_ref = 0.48714 Y d_p) and a 0.01 d_p step cap.
@@ -70,7 +83,11 @@ JammingReport jam(State& state, const ContactModel& model, const JammingParams& 
 /// Plain steepest descent on the same scaled DOFs: x ← x + η F for `iterations` steps (η [d_p per unit
 /// scaled force]). Returns H after the last step. Used to check that a jammed state is a minimum.
 double steepest_descent(State& state, const ContactModel& model, double pressure, double step, std::int64_t iterations,
-                        double skin = 0.3);
+                        double skin = 0.3, CellUpdate cell_update = CellUpdate::kAffine);
+
+/// Rotates a state rigidly into the symmetric gauge: h → sqrtm(hᵀh) = R h (R proper orthogonal), s kept
+/// (so positions rotate by R), q_i ← R q_i. Energy, forces (rotated) and stress invariants are unchanged.
+void rotate_to_symmetric_gauge(State& state);
 
 /// H = U + P Ω of a state [Y d_p³] (evaluates it).
 double enthalpy(const State& state, const ContactModel& model, double pressure);
