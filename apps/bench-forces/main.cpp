@@ -45,7 +45,13 @@ ck::ContactModel model_from(const std::optional<json>& params, bool quiet, const
                           "with Y = 1\n";
   } else {
     std::vector<std::string> defaulted;
-    if (auto v = lookup(*params, "shape"); v && v->is_string()) shape = v->get<std::string>(); else defaulted.push_back("shape=octahedron");
+    // creepkit packings (io/packing_file.hpp) store shape = {name, vertices, faces, volume}.
+    if (auto v = lookup(*params, "shape"); v && v->is_string())
+      shape = v->get<std::string>();
+    else if (v && v->is_object() && v->contains("name") && (*v)["name"].is_string())
+      shape = (*v)["name"].get<std::string>();
+    else
+      defaulted.push_back("shape=octahedron");
     if (auto v = lookup(*params, "d_p"); v && v->is_number()) d_p = v->get<double>(); else defaulted.push_back("d_p=1");
     if (auto v = lookup(*params, "modulus"); v && v->is_number()) modulus = v->get<double>(); else defaulted.push_back("modulus=1");
     if (auto v = lookup(*params, "normalising_volume"); v && v->is_number()) vp = v->get<double>();
