@@ -40,8 +40,11 @@ struct JammingParams {
   double skin = 0.3;                  ///< neighbour-list skin [d_p]
   CellUpdate cell_update = CellUpdate::kAffine;
   FireParams fire = default_fire();   ///< Δt in units of sqrt(m/k_ref), k_ref = Y A_f²/V_p (set by default_fire)
-  /// FIRE defaults of physics.md §4.2 with Δt_init = 0.1, Δt_max = 1 in sqrt(m/k_ref) units for octahedra
-  /// (k_ref = 0.48714 Y d_p) and a 0.01 d_p step cap.
+  /// FIRE defaults of physics.md §4.2 with Δt_init = 0.1 and Δt_max = 0.7 (not 1) in sqrt(m/k_ref) units
+  /// for octahedra (k_ref = 0.48714 Y d_p), and a 0.01 d_p step cap. With Δt_max = 1 a grain whose contacts
+  /// add up to a stiffness above 4/Δt_max² rings unstably while FIRE's global power stays positive: at
+  /// N = 512, P = 1e−4 the residual stalled at 10–20 P for 6·10⁴ iterations; 0.7 converged in 12 057
+  /// (0.5 in 23 834) to a lower enthalpy (docs/physics-choices.md).
   static FireParams default_fire();
   void validate() const;
 };
