@@ -1,4 +1,5 @@
 #include "pair_plan.hpp"
+#include "creepkit/core/format.hpp"
 
 #include "creepkit/core/frame.hpp"
 
@@ -10,12 +11,7 @@
 namespace creepkit::app {
 namespace {
 
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(12);
-  os << x;
-  return os.str();
-}
+std::string num(double x) { return core::format_number(x, 12); }
 
 std::vector<std::int64_t> filter_frames(const std::string& which, const std::vector<std::uint8_t>& kinds) {
   std::uint8_t mask = 0;

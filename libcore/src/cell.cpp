@@ -1,4 +1,5 @@
 #include "creepkit/core/cell.hpp"
+#include "creepkit/core/format.hpp"
 
 #include <Eigen/Dense>
 
@@ -9,12 +10,7 @@
 namespace creepkit::core {
 namespace {
 
-std::string fmt(double x) {
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
-}
+std::string fmt(double x) { return format_number(x, 17); }
 
 void require_finite(const Eigen::Matrix3d& m, const char* who, const char* name) {
   for (int r = 0; r < 3; ++r)

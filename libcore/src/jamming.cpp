@@ -1,4 +1,5 @@
 #include "creepkit/core/dynamics/jamming.hpp"
+#include "creepkit/core/format.hpp"
 
 #include "creepkit/core/dynamics/overdamped.hpp"
 #include "creepkit/core/neighbor_list.hpp"
@@ -13,12 +14,7 @@ namespace {
 
 constexpr double kRefStiffness = 0.48714;  // k_ref = Y A_f²/V_p for octahedra with d_p = 1 (physics.md §2.6)
 
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(6);
-  os << x;
-  return os.str();
-}
+std::string num(double x) { return format_number(x, 6); }
 
 double grain_volume_sum(const State& x, const ContactModel& m) {
   double v = 0.0;

@@ -1,4 +1,5 @@
 #include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/format.hpp"
 
 #include "creepkit/core/pair_search.hpp"
 
@@ -17,12 +18,7 @@ namespace {
 constexpr std::int64_t kBlock = 256;  // grains per parallel block (fixed: layout independent of threads)
 constexpr std::int64_t kParallelMin = 2048;  // below this many grains, loops run serially (no fork cost)
 
-std::string fmt(double x) {
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
-}
+std::string fmt(double x) { return format_number(x, 17); }
 
 // Smallest singular value of F = h h0⁻¹ (the smallest stretch of the affine map since the build).
 double smallest_stretch(const Cell& now, const Cell& build) {

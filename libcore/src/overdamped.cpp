@@ -1,4 +1,5 @@
 #include "creepkit/core/dynamics/overdamped.hpp"
+#include "creepkit/core/format.hpp"
 
 #include "creepkit/core/strain.hpp"
 
@@ -9,12 +10,8 @@
 namespace creepkit::core {
 namespace {
 constexpr std::int64_t kParallelMinGrains = 256;
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(12);
-  os << x;
-  return os.str();
-}
+std::string num(double x) { return format_number(x, 12); }
+
 }  // namespace
 
 DissipationMode parse_dissipation_mode(const std::string& name) {

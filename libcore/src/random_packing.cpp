@@ -1,4 +1,5 @@
 #include "creepkit/core/random_packing.hpp"
+#include "creepkit/core/format.hpp"
 
 #include "creepkit/core/orientation.hpp"
 
@@ -15,12 +16,7 @@
 namespace creepkit::core {
 namespace {
 
-std::string fmt(double x) {
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
-}
+std::string fmt(double x) { return format_number(x, 17); }
 
 // Stream ids of the generator (counter word 1), one per use.
 constexpr std::uint64_t kStreamPosition = 0x7061636b706f73ULL;     // "packpos"

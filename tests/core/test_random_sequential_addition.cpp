@@ -38,6 +38,7 @@ TEST(RandomSequentialAddition, DependsOnlyOnTheSeed) {
   const ConvexPolyhedron oct = make_octahedron();
   RsaParams p;
   p.n = 100;
+  p.phi = 0.25;  // 0.3 is close to the RSA saturation of random octahedra (docs/physics-choices.md)
   p.seed = 7;
   const State a = random_sequential_addition(oct, p);
   const State b = random_sequential_addition(oct, p);

@@ -17,7 +17,7 @@ struct RsaParams {
   std::int64_t n = 64;                  ///< number of grains (≥ 1)
   double phi = 0.3;                     ///< packing fraction φ_0 = N V_grain / Ω, in (0, 0.45]
   std::uint64_t seed = 1;               ///< RNG seed
-  std::int64_t max_attempts = 100000;   ///< per grain, before giving up
+  std::int64_t max_attempts = 10000000;  ///< per grain, before giving up (φ_0 = 0.3 is near saturation)
 };
 
 /// Places params.n grains of `shape`. Throws std::invalid_argument for bad parameters (message names the
