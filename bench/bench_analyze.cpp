@@ -76,7 +76,8 @@ void BM_AnalyzeConsecutivePairs(benchmark::State& st) {
   st.counters["pairs_per_s"] = benchmark::Counter(static_cast<double>(st.range(0)), benchmark::Counter::kIsIterationInvariantRate);
   fs::remove(o.output);
 }
-BENCHMARK(BM_AnalyzeConsecutivePairs)->Arg(1000)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+// CPU column = process CPU time: the machine is shared, so judge by CPU seconds, not wall time.
+BENCHMARK(BM_AnalyzeConsecutivePairs)->Arg(1000)->Unit(benchmark::kSecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(1);
 
 void BM_AnalyzeWithFftCorrelation(benchmark::State& st) {
   const fs::path traj = trajectory(16, 11);

@@ -99,7 +99,13 @@ AnalyzeSummary run_analyze(const AnalyzeOptions& o) {
   summary.n_grains = n;
   const std::vector<double> times = reader->times();
   const std::vector<std::uint8_t> kinds = reader->kinds();
-  const std::vector<FramePair> pairs = plan_pairs(o.plan, times, kinds);
+  const std::vector<FramePair> pairs = [&]() {
+    try {
+      return plan_pairs(o.plan, times, kinds);
+    } catch (const std::invalid_argument& e) {  // name the file whose frames the request does not match
+      throw std::invalid_argument(o.input.string() + ": " + e.what());
+    }
+  }();
   const auto P = static_cast<std::int64_t>(pairs.size());
   summary.n_pairs = P;
   const bool consecutive = !o.plan.t_a && o.plan.pairs == "consecutive";

@@ -239,6 +239,9 @@ int main(int argc, char** argv) {
 
     std::int64_t next_frame = 0;  // index into `frames` of the next frame to write (after frame 0)
     std::vector<SeriesEntry> pending;  // dense-series entries since the last frame
+    // Step of the last frame written. truncate_to_frames keeps series entries with step <= that frame's
+    // step, so an entry at the same step (written just after the frame) must not be re-appended on resume.
+    std::int64_t last_frame_step = -1;
     std::int64_t n_series = 0;
     io::H5mdWriter writer = [&]() {
       if (resume) {
@@ -320,6 +323,7 @@ int main(int argc, char** argv) {
           {"strain", e.E}};
       writer.append(f, obs);
       pending.clear();
+      last_frame_step = f.step;
     };
     auto write_series = [&]() {
       core::EvaluationOptions eo;
@@ -346,7 +350,7 @@ int main(int argc, char** argv) {
           writer.append_series(s.name, s.unit, s.step, s.time, mat9(s.value));
         else
           writer.append_series(s.name, s.unit, s.step, s.time, s.value[0]);
-        pending.push_back(s);
+        if (s.step > last_frame_step) pending.push_back(s);  // else truncate_to_frames keeps it
       }
       ++n_series;
     };

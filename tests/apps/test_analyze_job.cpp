@@ -198,3 +198,22 @@ TEST(AnalyzeCommandLine, FailsWithOneLineNamingTheProblem) {
                           "--threads", "--csv", "--quiet", "--config", "uniformly spaced"})
     EXPECT_THAT(msg, ::testing::HasSubstr(opt));
 }
+
+TEST(AnalyzeJob, FrameSelectionErrorNamesTheInputFile) {
+  const fs::path dir = scratch();
+  write_trajectory(make_synthetic(3), dir / "traj3.h5");  // frames at t = 0, 10, 20
+  app::AnalyzeOptions o;
+  o.input = dir / "traj3.h5";
+  o.output = dir / "out3.h5";
+  o.plan.t_a = 5.0;  // no frame there
+  o.plan.t_b = {20.0};
+  o.correlation = "none";
+  o.quiet = true;
+  try {
+    app::run_analyze(o);
+    FAIL() << "expected an error for --t-a 5";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(std::string(e.what()), ::testing::HasSubstr(o.input.string() + ": no frame at time 5"));
+  }
+  EXPECT_FALSE(fs::exists(o.output));
+}

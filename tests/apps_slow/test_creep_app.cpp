@@ -186,3 +186,19 @@ TEST(CreepApp, ResumeRefusesChangedOptions) {
   std::string msg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_THAT(msg, ::testing::HasSubstr("option sigma_ext"));
 }
+
+// The last frame (t = 100) and a dense-series entry (t = 100) share a step: resuming from the checkpoint
+// taken there must not append that entry a second time (truncate_to_frames keeps it).
+TEST(CreepApp, ResumeDoesNotDuplicateTheSeriesEntryAtTheLastFrame) {
+  const fs::path d = scratch();
+  auto args = base_args(d / "dup.h5", 1e-2 * kP, 100);
+  ASSERT_EQ(run(args), 0);
+  const auto before = io::read_int_dataset(d / "dup.h5", "/creepkit/series/gamma/step").data;
+  const auto gamma = dataset(d / "dup.h5", "/creepkit/series/gamma/value");
+  args.push_back("--resume");
+  ASSERT_EQ(run(args), 0);
+  const auto after = io::read_int_dataset(d / "dup.h5", "/creepkit/series/gamma/step").data;
+  EXPECT_EQ(after, before);
+  EXPECT_EQ(dataset(d / "dup.h5", "/creepkit/series/gamma/value"), gamma);
+  for (std::size_t k = 1; k < after.size(); ++k) EXPECT_LT(after[k - 1], after[k]) << "entry " << k;
+}

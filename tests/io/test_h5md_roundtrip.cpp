@@ -353,3 +353,21 @@ TEST(H5mdWriterInput, FrameThatDoesNotFitTheLayoutIsRejected) {
   }
   EXPECT_EQ(w.n_frames(), 0);
 }
+
+// The reader maps contact ids to grain indices by id − id_0 when the ids are consecutive and by binary
+// search otherwise; both must give the written indices, including for ids starting at 1 and at 0.
+TEST(H5mdRoundTrip, ConsecutiveIdsMapContactsToTheWrittenGrains) {
+  for (const std::int64_t first : {std::int64_t{0}, std::int64_t{1}}) {
+    SCOPED_TRACE(first);
+    std::mt19937_64 rng(21);
+    const auto p = temp_path("dense" + std::to_string(first) + ".h5md");
+    ck::io::H5mdLayout layout{25, true, true, true, {}};
+    auto w = ck::io::H5mdWriter::create(p, layout, {{"pressure", 1e-4}}, {"tester", "creepkit-test", 4});
+    auto f = random_frame(rng, ck::core::Cell::from_h(ck::test::random_general_h(rng, 6.0)), 25, 0, true);
+    for (std::size_t i = 0; i < f.id.size(); ++i) f.id[i] = first + static_cast<std::int64_t>(i);
+    w.append(f);
+    w.close();
+    auto r = ck::io::open_trajectory(p);
+    expect_frames_equal(f, r->read_frame(0));
+  }
+}

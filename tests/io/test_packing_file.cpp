@@ -70,3 +70,26 @@ TEST(PackingFile, RefusesATrajectoryWithoutParameters) {
   EXPECT_THAT([&] { io::read_packing(scratch("nonexistent.h5")); },
               ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("nonexistent.h5")));
 }
+
+// Malformed shape entries give an error naming the file and the field, not a bare JSON type error.
+TEST(PackingFile, MalformedShapeParametersNameTheFileAndField) {
+  core::ContactModel model = core::ContactModel::octahedra(1.0, 1.0);
+  core::RsaParams rp;
+  rp.n = 8;
+  rp.phi = 0.1;
+  rp.seed = 3;
+  const core::State x = core::random_sequential_addition(model.shapes[0], rp);
+  const core::Evaluation ev = core::evaluate_configuration(x, model);
+  nlohmann::json bad_name = io::model_parameters(model, 1e-4, {});
+  bad_name["shape"]["name"] = 7;
+  const fs::path p1 = scratch("badname.h5");
+  io::write_packing(p1, x, ev, bad_name, "test");
+  EXPECT_THAT([&] { io::read_packing(p1); },
+              ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr(p1.string() + ": /parameters/shape/name: not a string")));
+  nlohmann::json bad_vertex = io::model_parameters(model, 1e-4, {});
+  bad_vertex["shape"]["vertices"][2] = "x";
+  const fs::path p2 = scratch("badvertex.h5");
+  io::write_packing(p2, x, ev, bad_vertex, "test");
+  EXPECT_THAT([&] { io::read_packing(p2); },
+              ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr(p2.string() + ": /parameters/shape/vertices: row 2")));
+}

@@ -111,6 +111,7 @@ class H5mdReader final : public TrajectoryReader {
   std::optional<nlohmann::json> parameters_;
   std::optional<bool> complete_;
   std::vector<std::string> warnings_;
+  std::vector<double> buf_;  // per-frame read buffer, reused across frames
 };
 
 void H5mdReader::open() {
@@ -320,71 +321,82 @@ core::Frame H5mdReader::read_frame(std::int64_t k) {
     fail(cell_ds, "frame " + std::to_string(k) + ": " + e.what());
   }
 
-  const std::string pv = g_ + "/position/value";
-  std::vector<double> buf(4 * n);
-  read_row(pos_.get(), H5T_NATIVE_DOUBLE, buf.data(), k, pv);
-  std::vector<Eigen::Vector3d> pos(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    Eigen::Vector3d r(buf[3 * i], buf[3 * i + 1], buf[3 * i + 2]);
-    if (!r.allFinite())
-      fail(pv, "frame " + std::to_string(k) + ", particle " + std::to_string(i) + ": position is not finite");
-    if (creepkit) r = rotate(q, r, false);
-    pos[i] = ls == 1.0 ? r : Eigen::Vector3d(ls * r);
+  // Grains are returned by ascending id; a file stored sorted (creepkit's own) needs no permutation.
+  std::vector<std::int64_t> id;
+  if (id_td_) {
+    id.resize(n);
+    read_row(id_.get(), H5T_NATIVE_INT64, id.data(), k, g_ + "/id/value");
+  } else {
+    id = static_id_;
   }
-  std::vector<std::int64_t> id(n);
-  if (id_td_) read_row(id_.get(), H5T_NATIVE_INT64, id.data(), k, g_ + "/id/value");
-  else id = static_id_;
-  std::vector<Eigen::Quaterniond> ori;
+  const bool sorted = std::is_sorted(id.begin(), id.end());
+  std::vector<std::size_t> perm;
+  if (!sorted) {
+    perm.resize(n);
+    std::iota(perm.begin(), perm.end(), std::size_t{0});
+    std::stable_sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  }
+  auto stored_index = [&](std::size_t i) { return sorted ? i : perm[i]; };
+  // The stored frame is rotated back to the simulation frame unless the rotation is exactly I (a no-op).
+  const bool rotated = creepkit && q != Eigen::Matrix3d::Identity();
+  const Matrix3l ql = q.cast<long double>();
+
+  const std::string pv = g_ + "/position/value";
+  buf_.resize(4 * n);
+  read_row(pos_.get(), H5T_NATIVE_DOUBLE, buf_.data(), k, pv);
+  fr.position.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = stored_index(i);
+    Eigen::Vector3d r(buf_[3 * j], buf_[3 * j + 1], buf_[3 * j + 2]);
+    if (!r.allFinite())
+      fail(pv, "frame " + std::to_string(k) + ", particle " + std::to_string(j) + ": position is not finite");
+    if (rotated) r = Vector3l(ql * r.cast<long double>()).cast<double>();  // == rotate(q, r, false)
+    fr.position[i] = ls == 1.0 ? r : Eigen::Vector3d(ls * r);
+  }
   if (orient_.valid()) {
     const std::string og = g_ + "/orientation/value";
-    read_row(orient_.get(), H5T_NATIVE_DOUBLE, buf.data(), k, og);
-    ori.resize(n);
+    read_row(orient_.get(), H5T_NATIVE_DOUBLE, buf_.data(), k, og);
+    const Eigen::Quaternion<long double> qm = rotation_quaternion(q, false);
+    fr.orientation.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-      Eigen::Quaterniond qi(buf[4 * i], buf[4 * i + 1], buf[4 * i + 2], buf[4 * i + 3]);
+      const std::size_t j = stored_index(i);
+      Eigen::Quaterniond qi(buf_[4 * j], buf_[4 * j + 1], buf_[4 * j + 2], buf_[4 * j + 3]);
       if (!qi.coeffs().allFinite())
-        fail(og, "frame " + std::to_string(k) + ", particle " + std::to_string(i) + ": quaternion is not finite");
+        fail(og, "frame " + std::to_string(k) + ", particle " + std::to_string(j) + ": quaternion is not finite");
       if (creepkit) {
-        qi = rotate(q, qi, false);
+        if (rotated) qi = rotate_with(qm, qi);
       } else {
         const double norm = qi.norm();
         if (std::abs(norm - 1.0) > 1e-3)
-          fail(og, "frame " + std::to_string(k) + ", particle " + std::to_string(i) + ": quaternion norm " +
+          fail(og, "frame " + std::to_string(k) + ", particle " + std::to_string(j) + ": quaternion norm " +
                        std::to_string(norm) + " is not 1");
         qi.normalize();
       }
-      ori[i] = qi;
+      fr.orientation[i] = qi;
     }
   }
-  std::vector<Eigen::Vector3i> img;
   if (image_.valid() || !static_image_.empty()) {
-    std::vector<std::int32_t> ib(3 * n);
-    if (image_td_) read_row(image_.get(), H5T_NATIVE_INT32, ib.data(), k, g_ + "/image/value");
-    else ib = static_image_;
-    img.resize(n);
-    for (std::size_t i = 0; i < n; ++i) img[i] = Eigen::Vector3i(ib[3 * i], ib[3 * i + 1], ib[3 * i + 2]);
-  }
-
-  // Sort grains by ascending id.
-  std::vector<std::size_t> perm(n);
-  std::iota(perm.begin(), perm.end(), std::size_t{0});
-  if (!std::is_sorted(id.begin(), id.end()))
-    std::stable_sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
-  fr.id.resize(n);
-  fr.position.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    fr.id[i] = id[perm[i]];
-    fr.position[i] = pos[perm[i]];
-    if (i > 0 && fr.id[i] == fr.id[i - 1])
-      fail(id_td_ ? g_ + "/id/value" : g_ + "/id", "frame " + std::to_string(k) + ": duplicated id " + std::to_string(fr.id[i]));
-  }
-  if (!ori.empty()) {
-    fr.orientation.resize(n);
-    for (std::size_t i = 0; i < n; ++i) fr.orientation[i] = ori[perm[i]];
-  }
-  if (!img.empty()) {
+    std::vector<std::int32_t> ib;
+    if (image_td_) {
+      ib.resize(3 * n);
+      read_row(image_.get(), H5T_NATIVE_INT32, ib.data(), k, g_ + "/image/value");
+    }
+    const std::vector<std::int32_t>& src = image_td_ ? ib : static_image_;
     fr.image.resize(n);
-    for (std::size_t i = 0; i < n; ++i) fr.image[i] = img[perm[i]];
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t j = stored_index(i);
+      fr.image[i] = Eigen::Vector3i(src[3 * j], src[3 * j + 1], src[3 * j + 2]);
+    }
   }
+  if (sorted) {
+    fr.id = std::move(id);
+  } else {
+    fr.id.resize(n);
+    for (std::size_t i = 0; i < n; ++i) fr.id[i] = id[perm[i]];
+  }
+  for (std::size_t i = 1; i < n; ++i)
+    if (fr.id[i] == fr.id[i - 1])
+      fail(id_td_ ? g_ + "/id/value" : g_ + "/id", "frame " + std::to_string(k) + ": duplicated id " + std::to_string(fr.id[i]));
 
   if (c_offset_.valid()) {
     const std::string c = kContacts;
@@ -404,7 +416,11 @@ core::Frame H5mdReader::read_frame(std::int64_t k) {
       if (!read_rows(c_volume_.get(), H5T_NATIVE_DOUBLE, vol.data(), s, m)) fail(c + "/volume", "cannot read");
       if (!read_rows(c_force_.get(), H5T_NATIVE_DOUBLE, force.data(), s, m)) fail(c + "/force", "cannot read");
       std::vector<core::Contact> cs(static_cast<std::size_t>(nc));
+      // Ids are strictly increasing here; when they are consecutive (1..N, 0..N-1) the index is id - id_0.
+      const std::int64_t id0 = fr.id.front();
+      const bool dense = fr.id.back() - id0 == static_cast<std::int64_t>(n) - 1;
       auto index_of = [&](std::int64_t the_id, std::size_t row) {
+        if (dense && the_id >= id0 && the_id - id0 < static_cast<std::int64_t>(n)) return the_id - id0;
         const auto it = std::lower_bound(fr.id.begin(), fr.id.end(), the_id);
         if (it == fr.id.end() || *it != the_id)
           fail(c + "/pairs", "row " + std::to_string(row) + ": id " + std::to_string(the_id) + " is not a grain of frame " + std::to_string(k));

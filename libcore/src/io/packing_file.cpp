@@ -74,6 +74,7 @@ Packing read_packing(const std::filesystem::path& path, std::int64_t frame) {
   const double dp = params->contains("d_p") ? number("d_p") : 1.0;
   if (!params->contains("shape") || !(*params)["shape"].contains("name"))
     throw std::runtime_error(where + "/shape/name: missing");
+  if (!(*params)["shape"]["name"].is_string()) throw std::runtime_error(where + "/shape/name: not a string");
   const std::string name = (*params)["shape"]["name"].get<std::string>();
   core::ConvexPolyhedron shape = [&]() {
     try {
@@ -85,9 +86,12 @@ Packing read_packing(const std::filesystem::path& path, std::int64_t frame) {
   if ((*params)["shape"].contains("vertices")) {
     const auto& v = (*params)["shape"]["vertices"];
     bool same = v.is_array() && v.size() == shape.vertices().size();
-    for (std::size_t k = 0; same && k < v.size(); ++k)
+    for (std::size_t k = 0; same && k < v.size(); ++k) {
+      if (!v[k].is_array() || v[k].size() != 3 || !v[k][0].is_number() || !v[k][1].is_number() || !v[k][2].is_number())
+        throw std::runtime_error(where + "/shape/vertices: row " + std::to_string(k) + " is not 3 numbers [d_p]");
       for (int c = 0; c < 3; ++c)
         if (std::abs(v[k][c].get<double>() - shape.vertices()[k](c)) > 1e-12 * dp) same = false;
+    }
     if (!same)
       throw std::runtime_error(where + "/shape/vertices: do not match the '" + name + "' preset with d_p = " +
                                std::to_string(dp) + " (general polyhedra from files are not supported yet)");

@@ -172,7 +172,10 @@ std::size_t ResultFile::create_rows(const std::string& path, ResultType type, co
   H5Id g = m.parent_group(path, name);
   std::vector<hsize_t> row(row_dims.begin(), row_dims.end());
   const hsize_t chunk_rows = rs >= 1024 ? 1 : static_cast<hsize_t>((4096 + rs - 1) / rs);
-  H5Id d = detail::create_appendable(g.get(), name, file_type(type), row, chunk_rows, 1);
+  // Per-grain float64 rows (D², γ_i, …) barely compress (~14 % with shuffle + deflate 1) while deflating
+  // them cost ~40 % of a creepkit-analyze run: they are chunked but stored raw. Integer rows compress well.
+  const int deflate = type == ResultType::kFloat64 ? 0 : 1;
+  H5Id d = detail::create_appendable(g.get(), name, file_type(type), row, chunk_rows, deflate);
   if (!unit.empty()) detail::write_attr(d.get(), "creepkit_unit", unit);
   m.appendable.push_back({path, type, rs, std::move(d), 0});
   return m.appendable.size() - 1;

@@ -41,4 +41,16 @@ inline Eigen::Quaterniond rotate(const Eigen::Matrix3d& m, const Eigen::Quaterni
   return r.cast<double>();
 }
 
+/// The per-frame part of rotate(m, q, transpose) for quaternions, hoisted out of the per-grain loop:
+/// rotate_with(rotation_quaternion(m, t), q) == rotate(m, q, t) bit for bit.
+inline Eigen::Quaternion<long double> rotation_quaternion(const Eigen::Matrix3d& m, bool transpose) {
+  Eigen::Quaternion<long double> qm(Matrix3l(m.cast<long double>()));
+  qm.normalize();
+  return transpose ? qm.conjugate() : qm;
+}
+inline Eigen::Quaterniond rotate_with(const Eigen::Quaternion<long double>& qm, const Eigen::Quaterniond& q) {
+  const Eigen::Quaternion<long double> r = qm * q.cast<long double>();
+  return r.cast<double>();
+}
+
 }  // namespace creepkit::io::detail
