@@ -9,6 +9,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace creepkit::core {
 
@@ -95,20 +96,30 @@ struct Accum {
   std::uint32_t flags = kPairOk;
 };
 
-// Sutherland–Hodgman: keeps the part with d ≤ tol. Returns the new vertex count.
-inline int clip_polygon(const Eigen::Vector3d* in, const double* d, int m, Eigen::Vector3d* out) {
+// Sutherland–Hodgman: keeps the part with d ≤ tol of the polygon at(0), …, at(m−1). Returns the new
+// vertex count. Walks the edges (a, b) = (m−1, 0), (0, 1), …, one inside test per vertex.
+template <class At>
+inline int clip_polygon_at(At at, const double* d, int m, Eigen::Vector3d* out) {
   int k = 0;
-  for (int a = 0; a < m; ++a) {
-    const int b = (a + 1 == m) ? 0 : a + 1;
-    const bool ina = d[a] <= kInsideTol;
+  int a = m - 1;
+  bool ina = d[a] <= kInsideTol;
+  for (int b = 0; b < m; ++b) {
     const bool inb = d[b] <= kInsideTol;
-    if (ina) out[k++] = in[a];
     if (ina != inb) {
       const double t = d[a] / (d[a] - d[b]);
-      out[k++] = in[a] + t * (in[b] - in[a]);
+      out[k++] = at(a) + t * (at(b) - at(a));
     }
+    if (inb) out[k++] = at(b);
+    a = b;
+    ina = inb;
   }
   return k;
+}
+inline int clip_polygon(const Eigen::Vector3d* in, const double* d, int m, Eigen::Vector3d* out) {
+  return clip_polygon_at([in](int k) -> const Eigen::Vector3d& { return in[k]; }, d, m, out);
+}
+inline int clip_polygon(const Eigen::Vector3d* v, const int* idx, const double* d, int m, Eigen::Vector3d* out) {
+  return clip_polygon_at([v, idx](int k) -> const Eigen::Vector3d& { return v[idx[k]]; }, d, m, out);
 }
 
 // Clips every face of F (owner index `who`: 0 = i, 1 = j) by the half-spaces of P.
@@ -147,25 +158,35 @@ void clip_faces(const Body& F, const Body& P, const double* dist_fp, const std::
     int cnt = m;
     Eigen::Vector3d* cur = buf_a;
     Eigen::Vector3d* nxt = buf_b;
-    for (int k = 0; k < m; ++k) cur[k] = F.v[idx[k]];
-    bool first = true;
-    for (std::uint64_t mask = any_out; mask != 0 && cnt >= 3; mask &= mask - 1) {
+    std::uint64_t mask = any_out;
+    if (mask == 0) {
+      for (int k = 0; k < m; ++k) cur[k] = F.v[idx[k]];
+    } else {
+      // First plane: distances from the table, clipping straight from F's vertex list (no copy). Some
+      // vertex of f is outside it (any_out), so it always cuts.
+      const int p = std::countr_zero(mask);
+      mask &= mask - 1;
+      const double* row = dist_fp + p * F.nv;
+      int n_in = 0;
+      for (int k = 0; k < m; ++k) {
+        dbuf[k] = row[idx[k]];
+        n_in += dbuf[k] <= kInsideTol ? 1 : 0;
+      }
+      if (n_in == 0) continue;  // f lies outside plane p
+      if (2 * m > kMaxPoly) {
+        acc.flags |= kPairPolygonOverflow;
+        continue;
+      }
+      cnt = clip_polygon(F.v, idx, dbuf, m, cur);
+    }
+    for (; mask != 0 && cnt >= 3; mask &= mask - 1) {
       const int p = std::countr_zero(mask);
       int n_in = 0;
-      if (first) {
-        const double* row = dist_fp + p * F.nv;
-        for (int k = 0; k < m; ++k) {
-          dbuf[k] = row[idx[k]];
-          n_in += dbuf[k] <= kInsideTol ? 1 : 0;
-        }
-        first = false;
-      } else {
-        const Eigen::Vector3d& n = P.n[p];
-        const double c = P.c[p];
-        for (int k = 0; k < cnt; ++k) {
-          dbuf[k] = n.dot(cur[k]) - c;
-          n_in += dbuf[k] <= kInsideTol ? 1 : 0;
-        }
+      const Eigen::Vector3d& n = P.n[p];
+      const double c = P.c[p];
+      for (int k = 0; k < cnt; ++k) {
+        dbuf[k] = n.dot(cur[k]) - c;
+        n_in += dbuf[k] <= kInsideTol ? 1 : 0;
       }
       if (n_in == cnt) continue;  // an earlier clip already removed the part outside this plane
       if (n_in == 0) {
@@ -382,6 +403,50 @@ PairResult evaluate_pair_general(const GrainGeometry& gi, const GrainGeometry& g
 
 namespace {
 
+// u = (e_p + s e_q) × w for the octahedron edge directions e_p ± e_q (body frame), edge index a in the
+// order (x,y,+) (x,y,−) (x,z,+) (x,z,−) (y,z,+) (y,z,−). Exact: the edge entries are 0 and ±1, so this is
+// bitwise what a general cross product gives.
+template <int A>
+inline Eigen::Vector3d edge_cross(const Eigen::Vector3d& w) {
+  constexpr double s = (A & 1) ? -1.0 : 1.0;
+  if constexpr ((A >> 1) == 0) return {s * w.z(), -w.z(), w.y() - s * w.x()};
+  else if constexpr ((A >> 1) == 1) return {-s * w.y(), s * w.x() - w.z(), w.y()};
+  else return {w.z() - s * w.y(), s * w.x(), -w.x()};
+}
+
+// One edge×edge axis (i's edge A, j's edge B); true if it separates.
+template <int A, int B>
+inline bool edge_axis_separates(const Eigen::Vector3d* ej, const Eigen::Vector3d* eij, const Eigen::Vector3d& da,
+                                double R, double Rj) {
+  const Eigen::Vector3d u = edge_cross<A>(ej[B]);
+  if (u.squaredNorm() < 4e-18) return false;  // |ê×ê| < 1e−9 (|e| = √2 here)
+  const Eigen::Vector3d ub = edge_cross<B>(eij[A]);
+  return std::abs(u.dot(da)) >= R * max_abs(u) + Rj * max_abs(ub);
+}
+
+// Edge×edge axes of two octahedra in i's body frame (rm = Q_iᵀ Q_j, da = r_j − r_i in i's frame).
+// u = e_a × (Rm e_b); the test |u·da| ≥ R‖u‖∞ + Rj‖Rmᵀu‖∞ is homogeneous in u, so no normalisation;
+// Rmᵀu = (Rmᵀe_a) × e_b = −e_b × (Rmᵀe_a) (the sign does not matter under ‖·‖∞). True if one separates.
+bool octahedron_edge_axes_separate(const Eigen::Matrix3d& rm, const Eigen::Vector3d& da, double R, double Rj) {
+  static constexpr int kP[6] = {0, 0, 0, 0, 1, 1};
+  static constexpr int kQ[6] = {1, 1, 2, 2, 2, 2};
+  Eigen::Vector3d ej[6];   // j's edges in i's body frame: Rm e_b
+  Eigen::Vector3d eij[6];  // i's edges in j's body frame: Rmᵀ e_a
+  for (int a = 0; a < 6; ++a) {
+    if (a & 1) {
+      ej[a] = rm.col(kP[a]) - rm.col(kQ[a]);
+      eij[a] = rm.row(kP[a]).transpose() - rm.row(kQ[a]).transpose();
+    } else {
+      ej[a] = rm.col(kP[a]) + rm.col(kQ[a]);
+      eij[a] = rm.row(kP[a]).transpose() + rm.row(kQ[a]).transpose();
+    }
+  }
+  // All 36 axes unrolled, in the order (a, b) = (0, 0), (0, 1), …, stopping at the first separating one.
+  return [&]<int... I>(std::integer_sequence<int, I...>) {
+    return (edge_axis_separates<I / 6, I % 6>(ej, eij, da, R, Rj) || ...);
+  }(std::make_integer_sequence<int, 36>{});
+}
+
 // Octahedron path: i's body frame, where i's planes are σ·x ≤ R and j is rotated by Rm = Q_iᵀ Q_j.
 PairResult evaluate_octahedra(const GrainGeometry& gi, const GrainGeometry& gj, const Eigen::Vector3d& d,
                               const ContactLaw& law, bool classify_type) {
@@ -445,7 +510,11 @@ PairResult evaluate_octahedra(const GrainGeometry& gi, const GrainGeometry& gj, 
     vb[2 * k] = da + ck;
     vb[2 * k + 1] = da - ck;
   }
-  bool certain = false;
+  // Overlap is certain (no separating axis can exist) if a point lies inside both grains: the centre
+  // segment r_i + t d (t ≤ R/‖da‖₁ inside i, 1 − t ≤ Rj/‖db‖₁ inside j), or a vertex of either grain.
+  const double l1a = sum_abs(da);
+  const double l1b = sum_abs(db);
+  bool certain = R * l1b + Rj * l1a > (1.0 + 1e-12) * l1a * l1b;
   for (int k = 0; k < 6 && !certain; ++k) certain = sum_abs(vb[k]) <= R;
   if (!certain) {
     for (int k = 0; k < 6 && !certain; ++k) {
@@ -453,31 +522,7 @@ PairResult evaluate_octahedra(const GrainGeometry& gi, const GrainGeometry& gj, 
       certain = sum_abs(x) <= Rj;
     }
   }
-  if (!certain) {
-    // Edge×edge axes u = e_a × e_b, i's edges e_a = e_p ± e_q (body i), j's edges Rm(e_p ± e_q). The test
-    // |u·d| ≥ R‖u‖∞ + Rj‖Rmᵀu‖∞ is homogeneous in u, so no normalisation; Rmᵀu = (Rmᵀe_a) × (e_p ± e_q).
-    static constexpr int kP[6] = {0, 0, 0, 0, 1, 1};
-    static constexpr int kQ[6] = {1, 1, 2, 2, 2, 2};
-    static constexpr double kS[6] = {1, -1, 1, -1, 1, -1};
-    Eigen::Vector3d ei[6];   // i's edges, body i
-    Eigen::Vector3d eij[6];  // i's edges in j's body frame: Rmᵀ e
-    Eigen::Vector3d ej[6];   // j's edges in i's body frame: Rm e
-    Eigen::Vector3d ejj[6];  // j's edges, body j
-    for (int a = 0; a < 6; ++a) {
-      ei[a] = Eigen::Vector3d::Unit(kP[a]) + kS[a] * Eigen::Vector3d::Unit(kQ[a]);
-      ejj[a] = ei[a];
-      eij[a] = rm.row(kP[a]).transpose() + kS[a] * rm.row(kQ[a]).transpose();
-      ej[a] = rm.col(kP[a]) + kS[a] * rm.col(kQ[a]);
-    }
-    for (int a = 0; a < 6; ++a) {
-      for (int b = 0; b < 6; ++b) {
-        const Eigen::Vector3d u = ei[a].cross(ej[b]);
-        if (u.squaredNorm() < 4e-18) continue;  // |ê×ê| < 1e−9 (|e| = √2 here)
-        const Eigen::Vector3d ub = eij[a].cross(ejj[b]);
-        if (std::abs(u.dot(da)) >= R * max_abs(u) + Rj * max_abs(ub)) return r;
-      }
-    }
-  }
+  if (!certain && octahedron_edge_axes_separate(rm, da, R, Rj)) return r;
   r.stage = PairStage::clipped;
 
   // Faces f and 7 − f are antipodal (σ → −σ, physics.md §1.1 order), so 4 normals suffice.
@@ -511,7 +556,7 @@ PairResult evaluate_octahedra(const GrainGeometry& gi, const GrainGeometry& gj, 
       const double s2 = x.x() - x.y();
       const double t[4] = {s1 + x.z(), s1 - x.z(), s2 + x.z(), s2 - x.z()};
       std::uint64_t ob = 0;
-      std::uint64_t nb_on = 0;
+      double amin = 1e300;  // min |distance|: the on-mask is formed only if some plane is within tol
       for (int f = 0; f < 4; ++f) {
         const double d0 = t[f] * inv_s3 - offa[f];
         const double d1 = -t[f] * inv_s3 - offa[7 - f];
@@ -520,10 +565,13 @@ PairResult evaluate_octahedra(const GrainGeometry& gi, const GrainGeometry& gj, 
         reach_a[f] = std::max(reach_a[f], d0);
         reach_a[7 - f] = std::max(reach_a[7 - f], d1);
         ob |= (d0 > kInsideTol ? std::uint64_t{1} << f : 0) | (d1 > kInsideTol ? std::uint64_t{1} << (7 - f) : 0);
-        nb_on |= (std::abs(d0) <= kInsideTol ? std::uint64_t{1} << f : 0) |
-                 (std::abs(d1) <= kInsideTol ? std::uint64_t{1} << (7 - f) : 0);
+        amin = std::min(amin, std::min(std::abs(d0), std::abs(d1)));
       }
       out_b[k] = ob;
+      std::uint64_t nb_on = 0;
+      if (amin <= kInsideTol) {
+        for (int f = 0; f < 8; ++f) nb_on |= std::abs(dist_b_in_a[f * 6 + k]) <= kInsideTol ? std::uint64_t{1} << f : 0;
+      }
       on_b[k] = nb_on;
     }
     // i's vertices ±R e_a against j's planes: ±R n_a − c.
