@@ -413,6 +413,7 @@ AnalyzeSummary run_analyze(const AnalyzeOptions& o) {
   if (const auto p = reader->parameters()) out.write_json("/parameters/trajectory", *p);
   out.set_attribute("/", "creepkit_analysis_format_version", static_cast<std::int64_t>(1));
 
+  out.close();  // the result file first: the CSV tables are derived from it
   // ---- CSV tables beside it
   if (o.csv_dir) {
     std::filesystem::create_directories(*o.csv_dir);
@@ -463,7 +464,6 @@ AnalyzeSummary run_analyze(const AnalyzeOptions& o) {
       c.close();
     }
   }
-  out.close();
   return summary;
 }
 

@@ -368,6 +368,7 @@ int main(int argc, char** argv) {
     if (!resume) {
       write_frame(core::kFrameStart);  // t = 0: the packing, before σ_ext acts
       if (obs_every > 0.0) write_series();
+      checkpoint();  // a run killed at any later point can be resumed (replaces a stale checkpoint)
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);

@@ -119,9 +119,20 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p,
   };
   evaluate();
   rep.enthalpy_initial = ev.energy + p.pressure * x.cell.volume();
+  // FIRE until converged. With the affine cell update h leaves the symmetric gauge; once converged the
+  // packing is rotated rigidly back into it. The residuals are re-checked there (the max-entry stress
+  // residual is not rotation invariant), and FIRE continues in the symmetric gauge if they grew.
+  CellUpdate mode = p.cell_update;
   for (std::int64_t it = 0;; ++it) {
-    const JammingResiduals res = jamming_residuals(ev, p.pressure);
-    const bool done = res.max() < p.tolerance;
+    JammingResiduals res = jamming_residuals(ev, p.pressure);
+    bool done = res.max() < p.tolerance;
+    if (done && !x.cell.is_symmetric_gauge(0.0)) {
+      rotate_to_symmetric_gauge(x);
+      evaluate();
+      res = jamming_residuals(ev, p.pressure);
+      done = res.max() < p.tolerance;
+      mode = CellUpdate::kSymmetricGauge;
+    }
     if (progress && (done || it % std::max<std::int64_t>(1, progress_every) == 0))
       progress({it, ev.energy + p.pressure * x.cell.volume(), vgrains / x.cell.volume(), res});
     if (done) {
@@ -136,14 +147,9 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p,
                                ", stress " + num(res.stress) + " (relative to P; tolerance " + num(p.tolerance) + ")");
     scaled_force(x, ev, m, p.pressure, f);
     const Eigen::VectorXd dx = fire_iteration(fire, f, inv_mass, p.fire);
-    apply_displacement(x, m, dx, p.cell_update);
+    apply_displacement(x, m, dx, mode);
     x.step += 1;
     evaluate();
-  }
-  if (!x.cell.is_symmetric_gauge(0.0)) {
-    rotate_to_symmetric_gauge(x);
-    evaluate();
-    rep.residuals = jamming_residuals(ev, p.pressure);
   }
   rep.enthalpy_final = ev.energy + p.pressure * x.cell.volume();
   rep.fire_restarts = fire.n_restarts;

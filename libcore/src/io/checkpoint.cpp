@@ -74,13 +74,18 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   }
   const Eigen::Matrix3d h = matrix(read_double_dataset(path, "/state/h"), path, "/state/h");
   const Eigen::Matrix3d hi = matrix(read_double_dataset(path, "/state/h_inv"), path, "/state/h_inv");
-  const double vol = read_double_dataset(path, "/state/volume").data.at(0);
+  auto scalar = [&](const char* name) {
+    const auto d = read_double_dataset(path, name);
+    if (d.size() != 1) throw std::runtime_error(path.string() + ": " + name + ": expected 1 value, found " + std::to_string(d.size()));
+    return d.data[0];
+  };
+  const double vol = scalar("/state/volume");
   try {
     ck.state.cell = core::Cell::restore(h, hi, vol);
   } catch (const std::exception& e) {
     throw std::runtime_error(path.string() + ": /state/h: " + e.what());
   }
-  ck.state.time = read_double_dataset(path, "/state/time").data.at(0);
+  ck.state.time = scalar("/state/time");
   const auto counters = read_int_dataset(path, "/state/counters");
   if (counters.size() != 3) throw std::runtime_error(path.string() + ": /state/counters: expected 3 entries");
   ck.state.step = static_cast<std::uint64_t>(counters.data[0]);
@@ -88,6 +93,9 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   ck.n_series = counters.data[2];
   if (has_object(path, "/state/species")) {
     const auto sp = read_int_dataset(path, "/state/species");
+    if (static_cast<std::size_t>(sp.size()) != n)
+      throw std::runtime_error(path.string() + ": /state/species: " + std::to_string(sp.size()) + " entries for " +
+                               std::to_string(n) + " grains");
     ck.state.species.assign(sp.data.begin(), sp.data.end());
   }
   ck.options = nlohmann::json::parse(read_string_dataset(path, "/options"));

@@ -221,8 +221,32 @@ struct H5mdWriter::Impl {
     hsize_t nf = dims(pos_value.get())[0];
     for (hid_t h : per_frame) nf = std::min(nf, dims(h)[0]);
     if (layout.contacts) nf = std::min(nf, dims(c_offset.get())[0] - 1);
+    // A writer killed inside append() can leave a dataset extent that counts a row whose data never
+    // reached the file: drop trailing frames until every per-frame row (and its contacts) reads back.
+    while (nf > 0 && !frame_readable(per_frame, nf - 1)) --nf;
     frames = static_cast<std::int64_t>(nf);
     truncate(frames);
+  }
+
+  static bool row_readable(hid_t d, hsize_t row) {
+    const std::vector<hsize_t> dd = dims(d);
+    hsize_t per_row = 1;
+    for (std::size_t k = 1; k < dd.size(); ++k) per_row *= dd[k];
+    std::vector<double> buf(static_cast<std::size_t>(per_row));
+    return read_rows(d, H5T_NATIVE_DOUBLE, buf.data(), row, 1);
+  }
+
+  bool frame_readable(const std::vector<hid_t>& per_frame, hsize_t f) const {
+    for (hid_t h : per_frame)
+      if (!row_readable(h, f)) return false;
+    if (!layout.contacts) return true;
+    std::int64_t lo = 0, hi = 0;
+    if (!read_rows(c_offset.get(), H5T_NATIVE_INT64, &lo, f, 1) || !read_rows(c_offset.get(), H5T_NATIVE_INT64, &hi, f + 1, 1))
+      return false;
+    if (hi < lo || static_cast<hsize_t>(hi) > dims(c_pairs.get())[0]) return false;
+    return hi == lo || (row_readable(c_pairs.get(), static_cast<hsize_t>(hi - 1)) &&
+                        row_readable(c_volume.get(), static_cast<hsize_t>(hi - 1)) &&
+                        row_readable(c_force.get(), static_cast<hsize_t>(hi - 1)));
   }
 
   std::int64_t read_i64(hid_t d, hsize_t row) const {
