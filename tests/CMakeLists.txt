@@ -10,6 +10,9 @@ function(creepkit_test_exe name dir label)
   target_compile_definitions(${name} PRIVATE
     CREEPKIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     CREEPKIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  # GoogleTest, GoogleMock and Eigen headers dominate the compile time of every test file: precompile them
+  # once per test program.
+  target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense> <vector> <string>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label}
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
