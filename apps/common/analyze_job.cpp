@@ -5,14 +5,12 @@
 #include "creepkit/analysis/correlation_fft.hpp"
 #include "creepkit/analysis/correlation_length.hpp"
 #include "creepkit/analysis/cumulative_nonaffine.hpp"
-#include "creepkit/analysis/density_histogram.hpp"
 #include "creepkit/analysis/gaussian_fit.hpp"
-#include "creepkit/analysis/local_rates.hpp"
+#include "creepkit/analysis/interval_analysis.hpp"
 #include "creepkit/analysis/macro_strain.hpp"
 #include "creepkit/analysis/neighbor_list.hpp"
 #include "creepkit/analysis/paired_frames.hpp"
 #include "creepkit/analysis/radial_bins.hpp"
-#include "creepkit/analysis/statistics.hpp"
 #include "creepkit/io/csv_writer.hpp"
 #include "creepkit/io/result_file.hpp"
 #include "creepkit/version.hpp"
@@ -143,6 +141,11 @@ AnalyzeSummary run_analyze(const AnalyzeOptions& o) {
   int common_bins = std::numeric_limits<int>::max();
   std::int64_t next_pair = 0;
   Progress progress(!o.quiet, P);
+  analysis::AffineFitOptions fit_options;
+  fit_options.store_tensors = o.tensors;
+  analysis::AffineFitter fitter(fit_options);  // buffers reused across frame pairs
+  analysis::IntervalOptions interval_options;
+  interval_options.pdf_bins = o.pdf_bins;
 
   for (std::int64_t k = 0; k < n_frames; ++k) {
     core::Frame frame = reader->read_frame(k);
@@ -172,9 +175,7 @@ AnalyzeSummary run_analyze(const AnalyzeOptions& o) {
         const analysis::NeighborList nl = o.neighbors == "contacts" ? analysis::neighbors_from_contacts(fa, pf)
                                                                      : analysis::neighbors_within(pf, o.cutoff);
         row.n_pairs = static_cast<std::int64_t>(nl.pair_count());
-        analysis::AffineFitOptions fo;
-        fo.store_tensors = o.tensors;
-        const analysis::AffineFitResult fit = analysis::fit_affine(nl, pf, fo);
+        const analysis::AffineFitResult& fit = fitter.fit(nl, pf);
         row.n_invalid = fit.n_invalid;
         out.append_rows(gw.D2, std::span<const double>(fit.D2));
         out.append_rows(gw.D, std::span<const double>(fit.D));
@@ -195,26 +196,23 @@ AnalyzeSummary run_analyze(const AnalyzeOptions& o) {
         }
         const std::int64_t n_valid = n - fit.n_invalid;
         if (n_valid >= 2) {
-          row.mean_D2 = analysis::masked_mean(fit.D2, fit.valid);
-          row.mean_gamma = analysis::masked_mean(fit.gamma, fit.valid);
-          const analysis::MeanStd ms = analysis::masked_mean_std(fit.eps_xx, fit.valid);
-          row.mean_eps_xx = ms.mean;
-          row.std_eps_xx = ms.std;
-          const analysis::MeanRates mr = analysis::mean_rates(pf, fit);
-          row.t_mid = mr.t_mid;
-          row.rate_gamma = mr.rate_gamma;
-          row.rate_D = mr.rate_D;
-          row.rate_R = mr.rate_R;
-          row.rate_mis = mr.rate_misorientation;
-          if (ms.std > 0.0) {
-            row.alpha = analysis::non_gaussian_alpha(fit.eps_xx, fit.valid);
-            const analysis::DensityHistogram hist = analysis::density_histogram(fit.eps_xx, fit.valid, o.pdf_bins);
-            row.pdf_edges = hist.edges;
-            row.pdf = hist.density;
-            const analysis::GaussianFit g = analysis::fit_gaussian(hist);
-            row.gauss_mu = g.mu;
-            row.gauss_w = g.w;
-            if (!g.converged) summary.warnings.push_back(pair_name(fp.a, fp.b) + ": Gaussian fit did not converge");
+          const analysis::IntervalStatistics st = analysis::interval_statistics(pf, fit, interval_options);
+          row.mean_D2 = st.mean_D2;
+          row.mean_gamma = st.mean_gamma;
+          row.mean_eps_xx = st.mean_eps_xx;
+          row.std_eps_xx = st.std_eps_xx;
+          row.t_mid = st.rates.t_mid;
+          row.rate_gamma = st.rates.rate_gamma;
+          row.rate_D = st.rates.rate_D;
+          row.rate_R = st.rates.rate_R;
+          row.rate_mis = st.rates.rate_misorientation;
+          if (st.pdf_ok) {
+            row.alpha = st.alpha_eps_xx;
+            row.pdf_edges = st.pdf.edges;
+            row.pdf = st.pdf.density;
+            row.gauss_mu = st.gauss.mu;
+            row.gauss_w = st.gauss.w;
+            if (!st.gauss.converged) summary.warnings.push_back(pair_name(fp.a, fp.b) + ": Gaussian fit did not converge");
           } else {
             summary.warnings.push_back(pair_name(fp.a, fp.b) + ": eps_xx has zero spread (no PDF, alpha)");
           }
