@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -46,10 +47,11 @@ ChildExit ProcessPool::wait_any() {
   if (children_.empty()) throw std::logic_error("ProcessPool::wait_any: no running child");
   while (true) {
     int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
+    struct rusage usage {};
+    const pid_t pid = ::wait4(-1, &status, 0, &usage);
     if (pid < 0) {
       if (errno == EINTR) continue;
-      throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+      throw std::runtime_error(std::string("wait4: ") + std::strerror(errno));
     }
     for (std::size_t k = 0; k < children_.size(); ++k) {
       if (children_[k].pid != pid) continue;
@@ -57,6 +59,9 @@ ChildExit ProcessPool::wait_any() {
       e.pid = pid;
       e.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       e.wall = now_seconds() - children_[k].start;
+      e.cpu = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+              1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+      e.peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: kilobytes
       children_.erase(children_.begin() + static_cast<std::ptrdiff_t>(k));
       return e;
     }

@@ -1,6 +1,6 @@
 #pragma once
 // creepkit-study: child processes (posix_spawn), each with stdout and stderr appended to its own log file
-// and stdin from /dev/null, waited for with waitpid. No shell is involved: arguments are passed as is.
+// and stdin from /dev/null, waited for with wait4 (exit status and the child's resource usage). No shell is involved: arguments are passed as is.
 #include <sys/types.h>
 
 #include <filesystem>
@@ -13,6 +13,8 @@ struct ChildExit {
   pid_t pid = -1;
   int code = 0;        ///< exit status, or 128 + signal if the child was killed
   double wall = 0.0;   ///< seconds since spawn()
+  double cpu = 0.0;    ///< user + system CPU seconds of the child (and its waited-for descendants)
+  double peak_rss_mb = 0.0;  ///< the child's peak resident set size [MiB] (getrusage ru_maxrss)
 };
 
 class ProcessPool {

@@ -458,8 +458,9 @@ bool Study::decide_tau1_step(GroupPlan& g) {
   return true;
 }
 
-void Study::write_stamp(const Step& s, const Command& c, double wall) const {
-  json j = {{"step", s.id}, {"command", c.files.command}, {"wall_seconds", wall}, {"finished", utc_now()}};
+void Study::write_stamp(const Step& s, const Command& c, const ChildExit& e) const {
+  json j = {{"step", s.id},          {"command", c.files.command}, {"wall_seconds", e.wall},
+            {"cpu_seconds", e.cpu}, {"peak_rss_mb", e.peak_rss_mb}, {"finished", utc_now()}};
   if (!c.traj.empty()) {
     try {
       const auto t = io::open_trajectory(c.traj, io::TrajectoryFormat::kH5md);
@@ -583,7 +584,7 @@ void Study::execute(std::ostream& progress) {
     const Command& c = *commands_[k];
     s.wall = e.wall;
     if (e.code == 0) {
-      write_stamp(s, c, e.wall);
+      write_stamp(s, c, e);
       json st = *read_stamp(c.files.stamp);
       if (st.contains("final_step")) {
         st["steps_run"] = st["final_step"].get<double>() - steps_before[k];

@@ -2,6 +2,7 @@
 // creepkit-study: the steps of a study (jam → pilot creep → analyze → fit → τ_1 → creep runs → analyses →
 // fits), their dependencies, the scheduler that runs independent steps in parallel, and the summary table.
 // Layout of OUTDIR and the summary columns: docs/study.md.
+#include "process_pool.hpp"
 #include "skip_rule.hpp"
 #include "study_config.hpp"
 
@@ -93,7 +94,7 @@ class Study {
   void execute(std::ostream& progress);
   void dry_run(std::ostream& progress);
   void write_summary(std::ostream& progress) const;
-  void write_stamp(const Step& s, const Command& c, double wall) const;
+  void write_stamp(const Step& s, const Command& c, const ChildExit& e) const;
 
   StudyConfig cfg_;
   StudyOptions opt_;

@@ -24,7 +24,7 @@ const std::vector<std::string> kColumns = {
     "group", "kind", "run", "pressure", "sigma_ext", "packing", "phi", "z", "tau1", "tau1_pilot_fit", "D_c", "dt",
     "duration", "t_final", "t_over_tau1", "steps", "gamma_final", "E_xx_final", "eps_v_final", "S_final", "gamma_0",
     "gamma_0_err", "tau_1", "tau_1_err", "gamma_1", "gamma_1_err", "tau_2", "tau_2_err", "fit_rms", "fit_converged",
-    "s_a", "s_a_err", "s_b", "s_b_err", "s_r2", "dt_check_rel_diff", "wall_per_step", "status"};
+    "s_a", "s_a_err", "s_b", "s_b_err", "s_r2", "dt_check_rel_diff", "wall_per_step", "wall_seconds", "peak_rss_mb", "status"};
 
 std::optional<json> try_json(const fs::path& p) {
   std::ifstream in(p);
@@ -212,6 +212,19 @@ void Study::write_summary(std::ostream& progress) const {
         const std::optional<json> st = read_stamp(opt_.outdir / "state" / (steps_[r->steps[0]].id + ".json"));
         if (st && st->contains("wall_per_step")) row["wall_per_step"] = (*st)["wall_per_step"];
       }
+      // The run's own steps (creep, analyses, a fit of its own): wall seconds summed, peak memory the largest
+      // (stamps of the last successful execution; a resumed creep step counts its last piece only).
+      double wall = 0.0, rss = 0.0;
+      bool stamped = false;
+      for (std::size_t k : r->steps) {
+        const std::optional<json> st = read_stamp(opt_.outdir / "state" / (steps_[k].id + ".json"));
+        if (!st) continue;
+        stamped = true;
+        wall += num(*st, "wall_seconds");
+        if (st->contains("peak_rss_mb")) rss = std::max(rss, num(*st, "peak_rss_mb"));
+      }
+      row["wall_seconds"] = stamped ? wall : kNaN;
+      row["peak_rss_mb"] = stamped && rss > 0.0 ? rss : kNaN;
       row["status"] = status;
       rows.push_back(row);
     }

@@ -201,6 +201,10 @@ TEST_F(StudyEndToEnd, SummaryHasOneRowPerRunAndThePhysicsGoesTheRightWay) {
       EXPECT_GT(value(*r, k), 0.0) << k;
     }
     EXPECT_GT(value(*r, "wall_per_step"), 0.0);
+    // wall_seconds sums the run's steps (creep + analyses), so it covers the creep step's own wall time.
+    EXPECT_GE(value(*r, "wall_seconds"), 0.999 * value(*r, "wall_per_step") * value(*r, "steps"));
+    EXPECT_GT(value(*r, "peak_rss_mb"), 1.0);     // a running program, measured by wait4
+    EXPECT_LT(value(*r, "peak_rss_mb"), 4096.0);  // in MiB, not bytes or kB
   }
   EXPECT_GT(value(hi, "gamma_final"), value(lo, "gamma_final"));
   EXPECT_GT(value(hi, "S_final"), value(lo, "S_final"));
