@@ -19,12 +19,13 @@ int main(int argc, char** argv) {
     std::string config, outdir, bin_dir;
     std::vector<std::string> only;
     int jobs = 0;
-    bool dry = false;
+    bool dry = false, summary_only = false;
     po::options_description desc("Options");
     desc.add_options()                                                                                   //
         ("output,o", po::value<std::string>(&outdir), "output directory OUTDIR (default: [study] output of the file)")  //
         ("jobs,j", po::value<int>(&jobs)->default_value(0), "child processes at a time (0 = [study] jobs, else 1)")  //
         ("dry-run,n", po::bool_switch(&dry), "print every step with its command and whether it would run, skip or resume, and the cost")  //
+        ("summary-only", po::bool_switch(&summary_only), "start nothing: write OUTDIR/summary.csv and summary.json from the outputs that exist (unfinished runs with the t/tau_1 they reached)")  //
         ("only", po::value<std::vector<std::string>>(&only)->composing(), "run only this group (repeatable)")  //
         ("bin-dir", po::value<std::string>(&bin_dir), "where creepkit-jam/-creep/-analyze/-fit are (default: beside this program)");
     creepkit::app::add_common_options(desc, common);
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
     pos.add("study-file", 1);
     po::variables_map vm;
     const std::string usage =
-        app + " STUDY.ini [-o OUTDIR] [--jobs J] [--threads T] [--dry-run] [--only GROUP]\n\n"
+        app + " STUDY.ini [-o OUTDIR] [--jobs J] [--threads T] [--dry-run | --summary-only] [--only GROUP]\n\n"
               "Runs a study described in one INI file (docs/study.md): per group jam (seeds) or the given packings,\n"
               "a pilot creep run at the smallest sigma_ext whose creep-law fit gives tau_1 (OUTDIR/GROUP/tau1.json;\n"
               "D_c lowered if tau_1 > max_steps_per_tau1 dt), every creep run with its times converted from tau_1 to\n"
@@ -53,10 +54,12 @@ int main(int argc, char** argv) {
     o.jobs = jobs > 0 ? jobs : cfg.jobs;
     o.threads = common.threads > 0 ? common.threads : cfg.threads;
     o.dry_run = dry;
+    o.summary_only = summary_only;
+    if (dry && summary_only) throw po::error("--dry-run and --summary-only exclude each other");
     o.quiet = common.quiet;
     for (const std::string& s : only)
       for (const std::string& name : creepkit::study::detail::split(s, ',')) o.only.push_back(name);
-    if (!dry) {
+    if (!dry && !summary_only) {
       std::vector<std::string> apps = {"creepkit-jam", "creepkit-creep", "creepkit-analyze"};
       bool needs_fit = false;
       for (const auto& g : cfg.groups)

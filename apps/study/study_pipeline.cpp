@@ -453,7 +453,7 @@ bool Study::decide_tau1_step(GroupPlan& g) {
   rec["note"] = d.lowered ? "tau1_fit > max_steps_per_tau1 * dt: D_c lowered in proportion, tau1 = tau1_fit * D_c / "
                             "D_c_pilot (physics.md 5.4)"
                           : "tau1 = tau1_fit rounded to 3 significant digits";
-  if (!opt_.dry_run) write_if_changed(g.tau1_file, rec.dump(2) + "\n");
+  if (!opt_.dry_run && !opt_.summary_only) write_if_changed(g.tau1_file, rec.dump(2) + "\n");
   g.tau1 = rec;
   return true;
 }
@@ -475,6 +475,10 @@ void Study::write_stamp(const Step& s, const Command& c, const ChildExit& e) con
 void Study::run(std::ostream& progress) {
   if (opt_.dry_run) {
     dry_run(progress);
+    return;
+  }
+  if (opt_.summary_only) {
+    summary_only(progress);
     return;
   }
   fs::create_directories(opt_.outdir / "logs");
@@ -603,6 +607,28 @@ void Study::execute(std::ostream& progress) {
     }
   }
   if (!failure.empty()) throw std::runtime_error(failure);
+}
+
+void Study::summary_only(std::ostream& progress) {
+  // A step counts as done when the skip rule would skip it (same command, complete and fresh outputs);
+  // everything else stays pending, so its run shows "not run", or "incomplete" with the t/tau_1 it reached.
+  for (Step& s : steps_) {
+    bool deps_done = true;
+    for (std::size_t d : s.deps) deps_done = deps_done && (steps_[d].state == Step::State::kDone ||
+                                                          steps_[d].state == Step::State::kSkipped);
+    if (!deps_done) continue;
+    if (s.internal) {
+      try {
+        if (s.internal()) s.state = Step::State::kDone;
+      } catch (const std::exception&) {  // e.g. a pilot fit that did not converge: the group stays "not run"
+      }
+      continue;
+    }
+    const std::optional<Command> c = s.prepare();
+    if (!c) continue;
+    if (c->argv.empty() || decide_step(c->files) == StepAction::kSkip) s.state = Step::State::kSkipped;
+  }
+  write_summary(progress);
 }
 
 void Study::dry_run(std::ostream& out) {

@@ -24,6 +24,7 @@ struct StudyOptions {
   int jobs = 1;
   int threads = 1;
   bool dry_run = false;
+  bool summary_only = false;  ///< start nothing: write the summary of the outputs that exist
   bool quiet = false;
   std::vector<std::string> only;  ///< group names; empty = all
 };
@@ -93,6 +94,7 @@ class Study {
   bool decide_tau1_step(GroupPlan& g);
   void execute(std::ostream& progress);
   void dry_run(std::ostream& progress);
+  void summary_only(std::ostream& progress);
   void write_summary(std::ostream& progress) const;
   void write_stamp(const Step& s, const Command& c, const ChildExit& e) const;
 

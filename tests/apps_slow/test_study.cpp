@@ -273,3 +273,32 @@ TEST(StudyApp, FailingStepStopsTheStudyWithOneLineNamingTheRunAndItsLog) {
   EXPECT_TRUE(fs::exists(dir / "out" / "summary.csv"));  // written even after a failure: status "failed"
   fs::remove_all(dir);
 }
+
+TEST_F(StudyEndToEnd, SummaryOnlyStartsNothingAndReportsWhatExists) {
+  ASSERT_EQ(first_.code, 0) << first_.output;
+  const Invocation settle = run_study(ini_, out_);  // after the test above: everything up to date again
+  ASSERT_EQ(settle.code, 0) << settle.output;
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string csv = slurp(out_ / "summary.csv");
+  const auto before = mtimes(out_ / "tiny");
+  const Invocation s = run_study(ini_, out_, "--summary-only");
+  ASSERT_EQ(s.code, 0) << s.output;
+  EXPECT_TRUE(lines_starting(s.output, "creepkit-study: start  ").empty()) << s.output;
+  EXPECT_EQ(slurp(out_ / "summary.csv"), csv);
+  EXPECT_EQ(mtimes(out_ / "tiny"), before);
+
+  // One analysis gone: its run is reported as not run, nothing is re-made.
+  fs::remove(out_ / "tiny" / kHigh / "log.h5");
+  const Invocation t = run_study(ini_, out_, "--summary-only");
+  ASSERT_EQ(t.code, 0) << t.output;
+  EXPECT_TRUE(lines_starting(t.output, "creepkit-study: start  ").empty()) << t.output;
+  EXPECT_FALSE(fs::exists(out_ / "tiny" / kHigh / "log.h5"));
+  for (const auto& r : read_csv(out_ / "summary.csv"))
+    EXPECT_EQ(r.at("status"), r.at("run") == kHigh ? "not run" : "done") << r.at("run");
+
+  const Invocation both = run_study(ini_, out_, "--summary-only --dry-run");
+  EXPECT_NE(both.code, 0);
+}
