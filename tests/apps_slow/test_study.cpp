@@ -301,4 +301,40 @@ TEST_F(StudyEndToEnd, SummaryOnlyStartsNothingAndReportsWhatExists) {
 
   const Invocation both = run_study(ini_, out_, "--summary-only --dry-run");
   EXPECT_NE(both.code, 0);
+  ASSERT_EQ(run_study(ini_, out_).code, 0);  // re-make the analysis for the tests after this one
+}
+
+TEST_F(StudyEndToEnd, ReproductionChecksJudgeEveryResultWithItsNumbers) {
+  ASSERT_EQ(first_.code, 0) << first_.output;
+  const fs::path script = fs::path(CREEPKIT_TEST_DATA_DIR).parent_path().parent_path() / "scripts" /
+                          "reproduction_checks.py";
+  ASSERT_EQ(run_study(ini_, out_).code, 0);  // up to date: the summary describes every run as done
+  const fs::path report = dir_ / "checks.json";
+  const std::string cmd = "/usr/bin/python3 " + script.string() + " " + out_.string() +
+                          " --main tiny --other none --shown 4e-5 --json " + report.string() + " > " +
+                          (dir_ / "checks.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::ifstream in(report);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_EQ(j.at("results").size(), 8u);
+  for (std::size_t k = 0; k < 8; ++k) {
+    const auto& r = j["results"][k];
+    EXPECT_EQ(r.at("result").get<int>(), static_cast<int>(k) + 1);
+    EXPECT_TRUE(r.at("reproduced").is_boolean());
+    EXPECT_FALSE(r.at("criterion").get<std::string>().empty());
+    EXPECT_FALSE(r.at("numbers").empty());
+  }
+  // Both sigma_ext of the tiny study are judged; gamma / sigma_ext is positive and finite.
+  const auto& per = j["results"][0]["numbers"]["per_sigma"];
+  ASSERT_EQ(per.size(), 2u);
+  for (const auto& [s, v] : per.items()) {
+    EXPECT_GT(v.at("gamma_100_over_sigma").get<double>(), 0.0) << s;
+  }
+  // Result 8 needs a second pressure: without one it cannot count as reproduced.
+  EXPECT_FALSE(j["results"][7]["reproduced"].get<bool>());
+  EXPECT_TRUE(j["results"][7]["numbers"]["slope_ratio_main_over_other"].is_null());
+  // The control drifts far less than the smallest creep signal.
+  EXPECT_LT(j.at("controls").at("tiny").at("ratio").get<double>(), 0.1);
+  // Every run is listed with its status.
+  EXPECT_EQ(j.at("status").size(), 4u);
 }
