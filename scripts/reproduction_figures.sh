@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# The paper's figures from a creepkit-study run of data/paper.ini (docs/reproduction.md):
+#   scripts/reproduction_figures.sh OUTDIR FIGDIR [BUILD_DIR]
+# Figs. 1a, 1b, 2a-c and 3a: the main group (P = 1e-4) on its first packing, the run of Figs. 2 and 3a at
+# sigma_ext = 4e-7 (physics.md 8.1); Fig. 3b: S(gamma) of the other pressure (P = 2e-5) with the S/sigma_ext
+# inset over both pressures, from one creepkit-fit over the main runs of both (on their first packings).
+# Every time axis is in units of the group's tau_1 (OUTDIR/GROUP/tau1.json). Runs that are not complete
+# are left out, with a line saying so.
+set -euo pipefail
+OUT=${1:?usage: reproduction_figures.sh OUTDIR FIGDIR [BUILD_DIR]}
+FIG=${2:?usage: reproduction_figures.sh OUTDIR FIGDIR [BUILD_DIR]}
+BUILD=${3:-build/release}
+MAIN=${MAIN_GROUP:-p1e-4}
+OTHER=${OTHER_GROUP:-p2e-5}
+SHOWN=${SHOWN_SIGMA:-4e-07}
+PY=/usr/bin/python3
+P=$(dirname "$0")/plots
+export MPLBACKEND=Agg HDF5_USE_FILE_LOCKING=FALSE
+mkdir -p "$FIG"
+
+# The complete main runs of a group on its first packing (status "done" in summary.json), in sigma order.
+runs_of() {
+  $PY - "$OUT/summary.json" "$1" <<'EOF'
+import json, sys
+rows = [r for r in json.load(open(sys.argv[1]))["rows"] if r["group"] == sys.argv[2] and r["kind"] == "main"]
+if rows:
+    first = rows[0]["packing"]
+    for r in sorted((r for r in rows if r["packing"] == first), key=lambda r: r["sigma_ext"]):
+        if r.get("status") == "done":
+            print(r["run"])
+        else:
+            print(f"reproduction_figures: {sys.argv[2]}/{r['run']} left out (status {r.get('status')}, "
+                  f"t/tau_1 = {r.get('t_over_tau1')})", file=sys.stderr)
+EOF
+}
+tau1_of() { $PY -c "import json,sys; print(json.load(open(sys.argv[1]))['tau1'])" "$OUT/$1/tau1.json"; }
+
+mapfile -t main_runs < <(runs_of "$MAIN")
+if [ ${#main_runs[@]} -eq 0 ]; then
+  echo "reproduction_figures: error: no complete main run of group $MAIN in $OUT/summary.json" >&2
+  exit 1
+fi
+G="$OUT/$MAIN"
+TAU1=$(tau1_of "$MAIN")
+uniform=()
+for r in "${main_runs[@]}"; do uniform+=("$G/$r/uniform.h5"); done
+shown=""
+for r in "${main_runs[@]}"; do [[ $r == sigma${SHOWN}_* ]] && shown="$G/$r"; done
+[ -n "$shown" ] || shown="$G/${main_runs[-1]}"
+
+echo "== Figs. 1a, 1b: ${#uniform[@]} runs of $MAIN (tau_1 = $TAU1 t_0)"
+$PY "$P/fig1a_gamma.py" "${uniform[@]}" --fit "$G/fit.json" --tau1 "$TAU1" --out "$FIG/fig1a_gamma"
+$PY "$P/fig1b_volumetric.py" "${uniform[@]}" --fit "$G/fit.json" --tau1 "$TAU1" --out "$FIG/fig1b_volumetric"
+echo "== Figs. 2a-c, 3a: $shown"
+$PY "$P/fig2a_maps.py" "$shown/intervals.h5" --trajectory "$shown/traj.h5" --tau1 "$TAU1" --out "$FIG/fig2a_maps"
+$PY "$P/fig2b_pdfs.py" "$shown/intervals.h5" --tau1 "$TAU1" --out "$FIG/fig2b_pdfs"
+$PY "$P/fig2c_correlation.py" "$shown/intervals.h5" --tau1 "$TAU1" --out "$FIG/fig2c_correlation"
+$PY "$P/fig3a_rates.py" "$shown/log.h5" --tau1 "$TAU1" --out "$FIG/fig3a_rates"
+
+mapfile -t other_runs < <(runs_of "$OTHER")
+both=("${uniform[@]}")
+focus=$MAIN
+if [ ${#other_runs[@]} -gt 0 ]; then
+  for r in "${other_runs[@]}"; do both+=("$OUT/$OTHER/$r/uniform.h5"); done
+  focus=$OTHER
+else
+  echo "reproduction_figures: no complete main run of $OTHER: Fig. 3b shows $MAIN only" >&2
+fi
+echo "== Fig. 3b: S(gamma) at $focus, inset over ${#both[@]} runs"
+"$BUILD/bin/creepkit-fit" "${both[@]}" -o "$FIG/fit_both_pressures.json" --csv "$FIG/fit_both_pressures.csv" \
+    --allow-unconverged -q
+P_FOCUS=$($PY -c "import json,sys; print(json.load(open(sys.argv[1]))['pressure'])" "$OUT/$focus/tau1.json")
+$PY "$P/fig3b_s_vs_gamma.py" "${both[@]}" --fit "$FIG/fit_both_pressures.json" --pressure "$P_FOCUS" \
+    --out "$FIG/fig3b_s_vs_gamma"
+echo "figures: $FIG/*.png (and .pdf)"
