@@ -152,10 +152,11 @@ void Study::plan() {
       g.pilot.analyze_intervals = false;
     }
     if (gc.stage == GroupStage::kCreep) {
-      // Smallest σ_ext first (issue 6: run the smallest σ_ext of each pressure first).
+      // The first packing complete first — its σ_ext from the smallest up (issue 6: run the smallest σ_ext of
+      // each pressure first), then its control, dt-check and sensitivity runs — then the other packings, so
+      // that a study stopped early has one packing with every check.
       for (double s : gc.sigma_ext)
-        for (std::size_t p = 0; p < g.packings.size(); ++p)
-          g.runs.push_back(make_run(sigma_label(s) + "_" + g.packing_labels[p], "main", s, p, gc.duration));
+        g.runs.push_back(make_run(sigma_label(s) + "_" + g.packing_labels[0], "main", s, 0, gc.duration));
       if (gc.control) g.runs.push_back(make_run("control_" + g.packing_labels[0], "control", 0.0, 0, gc.duration));
       if (gc.dt_check) {
         RunPlan r = make_run("dtcheck_" + sigma_label(gc.dt_check_sigma_ext) + "_" + g.packing_labels[0], "dt-check",
@@ -174,6 +175,9 @@ void Study::plan() {
         else r.mode = "A";
         g.runs.push_back(r);
       }
+      for (double s : gc.sigma_ext)
+        for (std::size_t p = 1; p < g.packings.size(); ++p)
+          g.runs.push_back(make_run(sigma_label(s) + "_" + g.packing_labels[p], "main", s, p, gc.duration));
     }
     groups_.push_back(std::move(g));
   }
