@@ -338,3 +338,25 @@ TEST_F(StudyEndToEnd, ReproductionChecksJudgeEveryResultWithItsNumbers) {
   // Every run is listed with its status.
   EXPECT_EQ(j.at("status").size(), 4u);
 }
+
+TEST(StudyApp, DryRunStartsWithTheFirstPackingCompleteThenTheOthersSmallestSigmaFirst) {
+  const fs::path dir = fs::temp_directory_path() / ("creepkit-test-study-order-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string second = std::string(CREEPKIT_TEST_DATA_DIR) + "/packings/oct_n64_p1e-4_s4.h5";
+  std::ofstream(dir / "order.ini") << "[g]\npressure = 1e-3\npackings = " << kPacking << ", " << second
+                                   << "\nsigma_ext = 4e-5, 1e-5\ncontrol = yes\ntau1 = 100\nduration = 2\n"
+                                      "dt_check = yes\nsensitivity = dc:0.5\n";
+  const Invocation r = run_study(dir / "order.ini", dir / "out", "--dry-run");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::vector<std::string> creeps;
+  for (const std::string& l : lines_starting(r.output, "[run] g/"))
+    if (const std::size_t k = l.find(" creep"); k != std::string::npos && (k + 6 == l.size() || l[k + 6] == ' '))
+      creeps.push_back(l.substr(0, k));
+  const std::string p0 = "oct_n64_p1e-3_s3", p1 = "oct_n64_p1e-4_s4";
+  EXPECT_THAT(creeps, ::testing::ElementsAre("sigma1e-05_" + p0, "sigma4e-05_" + p0, "control_" + p0,
+                                             "dtcheck_sigma4e-05_" + p0, "sens-dc0.5_sigma4e-05_" + p0,
+                                             "sigma1e-05_" + p1, "sigma4e-05_" + p1))
+      << r.output;
+  fs::remove_all(dir);
+}
