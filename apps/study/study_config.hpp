@@ -47,8 +47,8 @@ struct GroupConfig {
   std::string shape = "octahedron";
   std::int64_t n = 0;
   double pressure = 0.0;                        ///< P [Y]
-  std::vector<std::filesystem::path> packings;  ///< existing packings (absolute paths)
-  std::vector<std::uint64_t> seeds;             ///< or: jam one packing per seed
+  std::vector<std::filesystem::path> packings;  ///< existing packings (absolute paths), first
+  std::vector<std::uint64_t> seeds;             ///< and/or: jam one packing per seed (after the files)
   std::vector<double> sigma_ext;                ///< [Y], ascending
   bool control = false;                         ///< also a σ_ext = 0 run on the first packing
   double pilot_sigma_ext = 0.0;                 ///< [Y]; 0 = the smallest sigma_ext
@@ -274,8 +274,8 @@ inline StudyConfig parse_study_config(const std::filesystem::path& file) {
         g.seeds.push_back(static_cast<std::uint64_t>(x));
       }
     }
-    if (g.packings.empty() == g.seeds.empty())
-      s.fail(g.packings.empty() ? "packings" : "seeds", "", "give exactly one of packings = FILE,... or seeds = S,...");
+    if (g.packings.empty() && g.seeds.empty())
+      s.fail("packings", "", "give packings = FILE,... and/or seeds = S,... (the seeds are jammed after the files)");
     if (!g.seeds.empty() && g.n <= 0) s.fail("n", std::to_string(g.n), "seeds need n >= 1 grains to jam");
     for (const auto& p : g.packings)
       if (!std::filesystem::exists(p)) s.fail("packings", p.string(), "no such file");

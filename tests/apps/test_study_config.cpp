@@ -11,9 +11,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 namespace fs = std::filesystem;
@@ -113,8 +115,10 @@ TEST(StudyConfig, ErrorsNameTheFileSectionKeyAndAllowedRange) {
   EXPECT_THAT(error_of(b), HasSubstr(b.string() + ": [g1] duration = -1: must be in (0, inf] [tau_1]"));
   const fs::path c = write_file(d / "c.ini", group_text("frames_per_decade = ten\n"));
   EXPECT_THAT(error_of(c), HasSubstr("[g1] frames_per_decade = ten: not an integer"));
-  const fs::path e = write_file(d / "e.ini", group_text("seeds = 1\nn = 64\n"));
-  EXPECT_THAT(error_of(e), HasSubstr("give exactly one of packings = FILE,... or seeds = S,..."));
+  const fs::path e = write_file(d / "e.ini", "[g]\npressure = 1e-3\nsigma_ext = 1e-5\npilot_duration = 10\n");
+  EXPECT_THAT(error_of(e), HasSubstr(e.string() + ": [g] packings = : give packings = FILE,... and/or seeds = S,..."));
+  const fs::path e2 = write_file(d / "e2.ini", group_text("seeds = 1\n"));
+  EXPECT_THAT(error_of(e2), HasSubstr("[g1] n = 0: seeds need n >= 1 grains to jam"));
   const fs::path f = write_file(d / "f.ini", "[g]\nsigma_ext = 1e-5\npackings = " + kPacking + "\n");
   EXPECT_THAT(error_of(f), HasSubstr(f.string() + ": [g] pressure = : missing"));
   const fs::path g = write_file(d / "g.ini", "[g]\npressure = 1e-3\npackings = nowhere.h5\n");
@@ -226,4 +230,51 @@ TEST(StudySkipRule, IncompleteTrajectoryWithCheckpointAndSameCommandIsResumed) {
   f.command = "creepkit-creep packing.h5 -o traj.h5";
   fs::last_write_time(packing, now + std::chrono::hours(1));  // the packing changed since the start
   EXPECT_EQ(study::decide_step(f), study::StepAction::kRun);
+}
+
+TEST(StudyConfig, PackingFilesAndSeedsTogether) {
+  const fs::path d = scratch("both");
+  const fs::path a = write_file(d / "a.ini", group_text("n = 64\nseeds = 7, 8\n"));
+  const study::StudyConfig c = study::parse_study_config(a);
+  ASSERT_EQ(c.groups.size(), 1u);
+  EXPECT_EQ(c.groups[0].packings.size(), 1u);
+  EXPECT_EQ(c.groups[0].seeds, (std::vector<std::uint64_t>{7, 8}));
+}
+
+// The shipped study files parse, and data/paper.ini is the study issue 6 and physics.md 8.1 ask for.
+TEST(StudyConfig, ShippedStudyFilesParseAndPaperIniIsThePapersStudy) {
+  const fs::path data = fs::path(CREEPKIT_TEST_DATA_DIR).parent_path().parent_path() / "data";
+  for (const char* f : {"demo.ini", "n4096.ini", "paper.ini"}) {
+    EXPECT_NO_THROW(study::parse_study_config(data / f)) << f;
+  }
+  const study::StudyConfig c = study::parse_study_config(data / "paper.ini");
+  std::map<std::string, const study::GroupConfig*> g;
+  for (const auto& x : c.groups) g[x.name] = &x;
+  ASSERT_EQ(g.count("p1e-4"), 1u);
+  ASSERT_EQ(g.count("p2e-5"), 1u);
+  const std::map<std::string, std::vector<double>> sigma = {{"p1e-4", {1e-7, 2e-7, 3e-7, 4e-7}},
+                                                            {"p2e-5", {2e-8, 4e-8, 6e-8, 8e-8}}};
+  for (const auto& [name, s] : sigma) {
+    const study::GroupConfig& x = *g[name];
+    EXPECT_EQ(x.n, 4096) << name;
+    EXPECT_EQ(x.sigma_ext, s) << name;
+    EXPECT_GE(x.packings.size() + x.seeds.size(), 3u) << name;  // at least three packings per pressure
+    EXPECT_TRUE(x.control) << name;
+    EXPECT_GE(x.duration, 100.0) << name;
+    for (double t : {20.0, 30.0, 60.0, 100.0})
+      EXPECT_NE(std::find(x.frames_at.begin(), x.frames_at.end(), t), x.frames_at.end()) << name << " " << t;
+    EXPECT_DOUBLE_EQ(x.analysis_t_a, 20.0) << name;
+    EXPECT_DOUBLE_EQ(x.uniform_every, 0.1) << name;  // Delta t_S = 0.1 tau_1 (physics.md 7.6)
+  }
+  EXPECT_DOUBLE_EQ(g["p1e-4"]->pressure, 1e-4);
+  EXPECT_DOUBLE_EQ(g["p2e-5"]->pressure, 2e-5);
+  EXPECT_TRUE(g["p1e-4"]->dt_check);
+  EXPECT_EQ(g["p1e-4"]->sensitivity.kind, study::Sensitivity::Kind::kDcFactor);
+  EXPECT_DOUBLE_EQ(g["p1e-4"]->sensitivity.dc_factor, 0.1);
+  EXPECT_GE(g["p1e-4"]->sensitivity.duration, 30.0);
+  // The pressure series at N = 512 reaches P = 1e-6.
+  double lowest = 1.0;
+  for (const auto& x : c.groups)
+    if (x.n == 512) lowest = std::min(lowest, x.pressure);
+  EXPECT_LE(lowest, 1e-6);
 }
