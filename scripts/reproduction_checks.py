@@ -2,7 +2,8 @@
 """The eight qualitative results of physics.md 8.3, each checked by numbers, on the output directory of a
 creepkit-study run of data/paper.ini (docs/reproduction.md).
 
-    reproduction_checks.py OUTDIR [--main p1e-4] [--other p2e-5] [--shown 4e-7] [--json OUT.json] [--markdown OUT.md]
+    reproduction_checks.py OUTDIR [--main p1e-4] [--other p2e-5] [--shown 4e-7] [--extra GROUP ...]
+                          [--json OUT.json] [--markdown OUT.md]
 
 Reads OUTDIR/summary.json (run status, kinds), OUTDIR/GROUP/tau1.json, OUTDIR/GROUP/fit.json and, per run,
 uniform.h5 (/macro: gamma, eps_v, eps_xx, eps_transverse against time), log.h5 (mean rates at t_mid) and
@@ -59,6 +60,36 @@ class Run:
                     "xi_flag": f["correlation/xi_flag"][()],
                     "w_min_half": float(f["correlation"].attrs["w_min_half"])}
 
+    def contact_changes(self, tau1, times=(1, 20, 100)):
+        """Contacts broken and made between t = 0 and t = x tau_1 (pairs of grain ids), and Z(t)."""
+        with h5py.File(os.path.join(self.dir, "traj.h5"), "r") as f:
+            t = f["creepkit/frames/time"][()]
+            off = f["creepkit/contacts/offset"][()]
+            stored = f["creepkit/contacts/stored"][()]
+            ids = f["particles/grains/id/value"]
+            z = f["observables/z/value"][()]
+
+            def pairs_at(k):
+                if not stored[k]:
+                    return None
+                pr = f["creepkit/contacts/pairs"][off[k]:off[k + 1]]
+                gid = ids[k]
+                a, b = gid[pr[:, 0]], gid[pr[:, 1]]
+                return set(zip(np.minimum(a, b).tolist(), np.maximum(a, b).tolist()))
+
+            c0 = pairs_at(0)
+            out = {"contacts_0": len(c0) if c0 is not None else None}
+            for x in times:
+                k = int(np.argmin(abs(t - x * tau1)))
+                ck = pairs_at(k)
+                if c0 is None or ck is None:
+                    continue
+                out[f"broken_0_{x:g}"] = len(c0 - ck)
+                out[f"made_0_{x:g}"] = len(ck - c0)
+                out[f"z_{x:g}"] = float(z[k])
+            out["z_0"] = float(z[0])
+            return out
+
     def rates(self):
         with h5py.File(os.path.join(self.dir, "log.h5"), "r") as f:
             return {k: f[p][()] for k, p in (("t", "pairs/t_mid"), ("gamma", "stats/rate_gamma"),
@@ -86,8 +117,9 @@ def mean_curve(runs, tau1, key, x):
 
 
 class Checks:
-    def __init__(self, outdir, main, other, shown):
+    def __init__(self, outdir, main, other, shown, extra=()):
         self.outdir = outdir
+        self.extra = list(extra)
         self.summary = load_json(os.path.join(outdir, "summary.json"))
         self.rows = self.summary["rows"]
         self.main, self.other, self.shown = main, other, shown
@@ -313,6 +345,23 @@ class Checks:
                                                         "at_t_over_tau1": cmp}
         return out
 
+    def plasticity(self):
+        """Contact changes of the runs at the largest sigma_ext and of the control (a plastic event breaks
+        contacts; a linear viscoelastic response keeps the contact network)."""
+        out = {}
+        for g in (self.main, self.other, *self.extra):
+            runs = self.group_runs(g)
+            if not runs:
+                continue
+            top = max(r.sigma for r in runs)
+            tau1 = self.tau1(g)
+            for r in [r for r in runs if r.sigma == top] + self.group_runs(g, "control"):
+                try:
+                    out[f"{g}/{r.name}"] = r.contact_changes(tau1)
+                except (OSError, KeyError) as e:
+                    out[f"{g}/{r.name}"] = {"error": str(e)}
+        return out
+
     def run_all(self):
         for g in (self.main,):
             if self.group_runs(g):
@@ -321,13 +370,22 @@ class Checks:
                 self.c4_c6_local(g)
                 self.c7_rates(g)
         self.c8_s_gamma()
-        extra = {"controls": self.controls(), "dt_check_and_sensitivity": self.dt_and_sensitivity()}
+        extra = {"controls": self.controls(), "dt_check_and_sensitivity": self.dt_and_sensitivity(),
+                 "plasticity": self.plasticity()}
         if self.group_runs(self.other):
             sub = Checks(self.outdir, self.other, self.main, None)
             sub.shown = max(r.sigma for r in self.group_runs(self.other))
             sub.c1_gamma(self.other)
             sub.c2_c3_strain(self.other)
             extra["other_pressure"] = sub.results
+        extra["extra_groups"] = {}
+        for g in self.extra:
+            if not self.group_runs(g):
+                continue
+            sub = Checks(self.outdir, g, self.main, None)
+            sub.c1_gamma(g)
+            sub.c2_c3_strain(g)
+            extra["extra_groups"][g] = sub.results
         return {"outdir": self.outdir, "description": self.summary.get("description"), "results": self.results,
                 "status": self.status(), **extra}
 
@@ -351,6 +409,9 @@ def markdown(rep):
     out = ["| # | result | reproduced | criterion |", "|---|---|---|---|"]
     for r in rep["results"]:
         out.append(f"| {r['result']} | {r['title']} | {'yes' if r['reproduced'] else '**no**'} | {r['criterion']} |")
+    for g, res in rep.get("extra_groups", {}).items():
+        for r in res:
+            out.append(f"| {r['result']} ({g}) | {r['title']} | {'yes' if r['reproduced'] else '**no**'} | {r['criterion']} |")
     for r in rep.get("other_pressure", []):
         out.append(f"| {r['result']}' | {r['title']} | {'yes' if r['reproduced'] else '**no**'} | {r['criterion']} |")
     return "\n".join(out) + "\n"
@@ -362,13 +423,15 @@ def main(argv=None):
     p.add_argument("--main", default="p1e-4", help="group of Figs. 1-3a (default p1e-4)")
     p.add_argument("--other", default="p2e-5", help="the second pressure of Fig. 3b (default p2e-5)")
     p.add_argument("--shown", type=float, default=4e-7, help="sigma_ext of the run of Figs. 2 and 3a [Y]")
+    p.add_argument("--extra", action="append", default=[], metavar="GROUP",
+                   help="also judge results 1-3 and the contact changes of this group (repeatable)")
     p.add_argument("--json", help="write the full report (every number) here")
     p.add_argument("--markdown", help="write the verdict table here")
     a = p.parse_args(argv)
     if not os.path.exists(os.path.join(a.outdir, "summary.json")):
         sys.exit(f"reproduction_checks.py: error: {a.outdir}/summary.json: no such file (run creepkit-study first, "
                  "or creepkit-study STUDY.ini --summary-only)")
-    rep = finite_or_none(Checks(a.outdir, a.main, a.other, a.shown).run_all())
+    rep = finite_or_none(Checks(a.outdir, a.main, a.other, a.shown, a.extra).run_all())
     text = json.dumps(rep, indent=1, allow_nan=False)
     if a.json:
         tmp = a.json + ".tmp"
@@ -385,6 +448,7 @@ def main(argv=None):
     for r in rep["results"] + rep.get("other_pressure", []):
         print(f"result {r['result']}: {json.dumps(r['numbers'])[:600]}")
     print("controls:", json.dumps(rep["controls"]))
+    print("plasticity (contact changes):", json.dumps(rep["plasticity"]))
     print("dt-check and sensitivity:", json.dumps(rep["dt_check_and_sensitivity"])[:800])
 
 
