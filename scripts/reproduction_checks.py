@@ -135,7 +135,11 @@ class Checks:
         return load_json(p)["tau1"] if os.path.exists(p) else None
 
     def fit_runs(self, group):
+        """The runs of the group fit; a study stopped before the group fit ran may have fit_partial.json
+        (creepkit-fit over the complete main runs, docs/reproduction.md) instead."""
         p = os.path.join(self.outdir, group, "fit.json")
+        if not os.path.exists(p):
+            p = os.path.join(self.outdir, group, "fit_partial.json")
         if not os.path.exists(p):
             return {}
         return {os.path.normpath(r["input"]): r for r in load_json(p).get("runs", [])}

@@ -508,8 +508,9 @@ LEGEND_LOCS = ["upper left", "upper right", "lower left", "lower right", "upper 
 
 
 def legend_best(ax, **kw):
-    """The legend of ax at the standard location that covers the fewest drawn points and does not overlap an
-    inset placed by inset_in_empty_corner (if every location overlaps it: the fewest points anyway)."""
+    """The legend of ax at the standard location that covers no drawn point and does not overlap an inset
+    placed by inset_in_empty_corner; if every location inside covers some curve, outside the axes on the
+    right (figure.tight_layout() then makes room for it)."""
     p = _axes_points(ax)
     keep = getattr(ax, "_creepkit_keepout", None)
     renderer = ax.figure.canvas.get_renderer()
@@ -523,6 +524,8 @@ def legend_best(ax, **kw):
         score = (hit, n)
         if best is None or score < best[0]:
             best = (score, loc)
+    if best[0][0] or best[0][1] > 0:
+        return ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, **kw)
     return ax.legend(loc=best[1], **kw)
 
 

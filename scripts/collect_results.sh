@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Copies the small outputs of a creepkit-study run into a directory meant for git (docs/reproduction.md):
+#   scripts/collect_results.sh OUTDIR DEST
+# Kept: summary.csv/json; per group tau1.json, the fits (JSON, CSV), the jamming summaries of packings the
+# study made; per run the macroscopic series and the per-pair statistics of its analyses as gzipped CSV
+# (uniform_csv/{macro,pairs}.csv, log_csv/pairs.csv, intervals_csv/{pairs,correlation,pdf}.csv); every
+# step's stamp (command, wall and CPU time, peak memory). Not kept: trajectories, checkpoints, the HDF5
+# analyses (per-grain data), per-frame PDFs of the uniform and log analyses, logs.
+set -euo pipefail
+OUT=${1:?usage: collect_results.sh OUTDIR DEST}
+DEST=${2:?usage: collect_results.sh OUTDIR DEST}
+mkdir -p "$DEST"
+cp -p "$OUT"/summary.csv "$OUT"/summary.json "$DEST"/
+mkdir -p "$DEST/state"
+cp -p "$OUT"/state/*.json "$DEST/state/" 2>/dev/null || true
+rm -f "$DEST"/state/*.started.json
+for g in "$OUT"/*/; do
+  g=${g%/}
+  name=$(basename "$g")
+  case $name in logs|state) continue ;; esac
+  [ -f "$g/tau1.json" ] || [ -d "$g/packings" ] || continue
+  mkdir -p "$DEST/$name"
+  for f in tau1.json fit.json fit.csv fit_sensitivity.json fit_sensitivity.csv fit_partial.json fit_partial.csv; do
+    [ -f "$g/$f" ] && cp -p "$g/$f" "$DEST/$name/"
+  done
+  if [ -d "$g/packings" ]; then
+    mkdir -p "$DEST/$name/packings"
+    cp -p "$g"/packings/*.json "$DEST/$name/packings/" 2>/dev/null || true
+  fi
+  for r in "$g"/*/; do
+    r=${r%/}
+    run=$(basename "$r")
+    [ "$run" = packings ] && continue
+    for f in uniform_csv/macro.csv uniform_csv/pairs.csv log_csv/pairs.csv intervals_csv/pairs.csv \
+             intervals_csv/correlation.csv intervals_csv/pdf.csv fit.json; do
+      [ -f "$r/$f" ] || continue
+      mkdir -p "$DEST/$name/$run/$(dirname "$f")"
+      case $f in
+        *.csv) gzip -9 -n -c "$r/$f" > "$DEST/$name/$run/$f.gz" ;;
+        *) cp -p "$r/$f" "$DEST/$name/$run/$f" ;;
+      esac
+    done
+  done
+done
+du -sh "$DEST"
