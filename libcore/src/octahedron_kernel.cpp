@@ -236,6 +236,20 @@ void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, d
     const std::uint32_t outside = t.out[(f >> 2) & 1] & t.out[2 + ((f >> 1) & 1)] & t.out[4 + (f & 1)];
     active |= static_cast<std::uint32_t>((t.reach[f] >= -kInsideTol) & (outside == 0)) << f;
   }
+  // The primary plane: the other's plane the own grain penetrates least deeply (largest minimum vertex
+  // distance). At small overlaps it is the plane that cuts the faces down to the overlap, so it is clipped
+  // first and the other planes of a face then mostly find nothing outside them (the cheap n_in == cnt path).
+  std::uint32_t primary_bit = 0;
+  {
+    const Eigen::Matrix<double, 8, 1> depth = TableMap(&t.d[0][0]).rowwise().minCoeff();
+    int primary = 0;
+    double best = depth[0];
+    for (int g = 1; g < 8; ++g) {
+      primary = depth[g] > best ? g : primary;
+      best = depth[g] > best ? depth[g] : best;
+    }
+    primary_bit = 1u << primary;
+  }
   constexpr int kBuf = 2 * kMaxPoly + 1;
   const double area_scale_tol = -1e-12 / (kFaceAreaPerR2 * r_own * r_own);
   for (; active != 0; active &= active - 1) {
@@ -274,14 +288,16 @@ void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, d
     int cur = 0;
     std::uint32_t mask = t.out[v0] | t.out[v1] | t.out[v2];
     if (mask != 0) {
-      // The first plane: the corner distances are the table entries themselves (one is outside).
-      const int g = std::countr_zero(mask);
+      // The first plane (the primary one if the face straddles it, else the lowest): the corner distances
+      // are the table entries themselves (one is outside).
+      const std::uint32_t first = (mask & primary_bit) != 0 ? primary_bit : (mask & (0u - mask));
+      const int g = std::countr_zero(first);
       dd[0] = t.d[v0][g];
       dd[1] = t.d[v1][g];
       dd[2] = t.d[v2][g];
       cnt = clip_uv(buf[0], dd, 3, buf[1]);
       cur = 1;
-      mask &= mask - 1;
+      mask ^= first;
     }
     for (; mask != 0 && cnt >= 3; mask &= mask - 1) {
       if (cnt > kMaxPoly) {
