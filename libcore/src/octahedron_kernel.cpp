@@ -138,8 +138,16 @@ inline std::uint32_t above_mask(const double* x, double tol) {
 #endif
 }
 
-// rot: the other's body axes in the own frame (columns); c: the other's centre in the own frame. Column v of
-// the table (8 planes, SSE2-width packets) is ±R n_·k − (n_·c + r_in) with n the other's unit normals.
+// A pair of doubles as a GCC/Clang vector (SSE2 width, no -march needed; the arithmetic is lane-wise, so
+// the results are those of scalar code).
+using V2 = double __attribute__((vector_size(16)));
+
+inline V2 swap_lanes(V2 x) { return V2{x[1], x[0]}; }
+inline void store2(double* dst, V2 x) { __builtin_memcpy(dst, &x, sizeof x); }
+
+// rot: the other's body axes in the own frame (columns); c: the other's centre in the own frame. Entry
+// d[v][g] is ±R n_g·e_k − (n_g·c + r_in) with n_g the other's unit normal g, built from the four normals of
+// σx = +1 (n_{7−g} = −n_g) in SSE2-width lane pairs of planes (0,1) (2,3), reversed for (4,5) (6,7).
 inline void fill_table(const Eigen::Matrix3d& rot, const Eigen::Vector3d& c, double r_own, double r_in_other,
                        Table& t) {
   const Eigen::Vector3d p = rot.col(0) + rot.col(1);
@@ -149,20 +157,28 @@ inline void fill_table(const Eigen::Matrix3d& rot, const Eigen::Vector3d& c, dou
   n[1] = (p - rot.col(2)) * kInvSqrt3;
   n[2] = (m + rot.col(2)) * kInvSqrt3;
   n[3] = (m - rot.col(2)) * kInvSqrt3;
-  Eigen::Matrix<double, 8, 3> nm;   // row g: the other's unit normal of face g; row 7 − g = −row g
-  Eigen::Matrix<double, 8, 1> off;  // plane g: n_g·x ≤ n_g·c + r_in
-  for (int g = 0; g < 4; ++g) {
-    nm.row(g) = n[g].transpose();
-    nm.row(7 - g) = -n[g].transpose();
-    const double e = n[g].dot(c);
-    off[g] = e + r_in_other;
-    off[7 - g] = r_in_other - e;
-  }
-  Eigen::Map<Eigen::Matrix<double, 8, 6>> dm(&t.d[0][0]);
+  double e[4];
+  for (int g = 0; g < 4; ++g) e[g] = n[g].dot(c);
+  const V2 rin = {r_in_other, r_in_other};
+  const V2 op01 = V2{e[0], e[1]} + rin;              // offsets of planes 0, 1
+  const V2 op23 = V2{e[2], e[3]} + rin;              // 2, 3
+  const V2 om32 = rin - V2{e[3], e[2]};              // 4, 5 (= 7 − 3, 7 − 2)
+  const V2 om10 = rin - V2{e[1], e[0]};              // 6, 7
   for (int k = 0; k < 3; ++k) {
-    const Eigen::Matrix<double, 8, 1> rn = r_own * nm.col(k);
-    dm.col(2 * k) = rn - off;     // +R e_k
-    dm.col(2 * k + 1) = -rn - off;  // −R e_k
+    const V2 rn01 = r_own * V2{n[0][k], n[1][k]};
+    const V2 rn23 = r_own * V2{n[2][k], n[3][k]};
+    const V2 rn32 = swap_lanes(rn23);
+    const V2 rn10 = swap_lanes(rn01);
+    double* dp = t.d[2 * k];      // +R e_k
+    double* dm = t.d[2 * k + 1];  // −R e_k
+    store2(dp, rn01 - op01);
+    store2(dp + 2, rn23 - op23);
+    store2(dp + 4, -rn32 - om32);
+    store2(dp + 6, -rn10 - om10);
+    store2(dm, -rn01 - op01);
+    store2(dm + 2, -rn23 - op23);
+    store2(dm + 4, rn32 - om32);
+    store2(dm + 6, rn10 - om10);
   }
   for (int v = 0; v < 6; ++v) t.out[v] = above_mask(t.d[v], kInsideTol);
 }
@@ -185,9 +201,7 @@ struct Side {
   std::uint32_t flags = kPairOk;
 };
 
-// A barycentric point (u, v) of a face, as a GCC/Clang vector of two doubles (SSE2 width, no -march
-// needed; the arithmetic is lane-wise, so the results are those of scalar code).
-using V2 = double __attribute__((vector_size(16)));
+// A barycentric point (u, v) of a face is a V2.
 
 // Sutherland–Hodgman on a barycentric polygon (u, v) with vertex distances d (inside: d ≤ tol), without
 // data-dependent branches (every candidate is written, the output index advances by the predicate). The
@@ -212,6 +226,33 @@ inline int clip_uv(const V2* p, const double* d, int m, V2* q) {
     da = db;
     ina = inb;
   }
+  return k;
+}
+
+// clip_uv on the face triangle (0,0), (1,0), (0,1) with corner distances d0, d1, d2: the same vertices in
+// the same order, bit for bit (pa + t (pb − pa) with these corners is (0, 1 − t), (t, 0), (1 − t, t)),
+// without the loads and the vector arithmetic of the general loop.
+inline int clip_unit_triangle(double d0, double d1, double d2, V2* q) {
+  const int i0 = static_cast<int>(d0 <= kInsideTol);
+  const int i1 = static_cast<int>(d1 <= kInsideTol);
+  const int i2 = static_cast<int>(d2 <= kInsideTol);
+  // As in clip_uv, a t is used only on an edge whose ends are on opposite sides.
+  const double t20 = d2 / (d2 - d0);
+  const double t01 = d0 / (d0 - d1);
+  const double t12 = d1 / (d1 - d2);
+  int k = 0;
+  q[k] = V2{0.0, 1.0 - t20};
+  k += i2 ^ i0;
+  q[k] = V2{0.0, 0.0};
+  k += i0;
+  q[k] = V2{t01, 0.0};
+  k += i0 ^ i1;
+  q[k] = V2{1.0, 0.0};
+  k += i1;
+  q[k] = V2{1.0 - t12, t12};
+  k += i1 ^ i2;
+  q[k] = V2{0.0, 1.0};
+  k += i2;
   return k;
 }
 
@@ -292,10 +333,7 @@ void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, d
       // are the table entries themselves (one is outside).
       const std::uint32_t first = (mask & primary_bit) != 0 ? primary_bit : (mask & (0u - mask));
       const int g = std::countr_zero(first);
-      dd[0] = t.d[v0][g];
-      dd[1] = t.d[v1][g];
-      dd[2] = t.d[v2][g];
-      cnt = clip_uv(buf[0], dd, 3, buf[1]);
+      cnt = clip_unit_triangle(t.d[v0][g], t.d[v1][g], t.d[v2][g], buf[1]);
       cur = 1;
       mask ^= first;
     }
@@ -316,6 +354,10 @@ void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, d
         n_in += static_cast<int>(dd[k] <= kInsideTol);
       }
       if (n_in == cnt) continue;  // an earlier clip already removed the part outside this plane
+      if (n_in == 0) {  // all outside: the face ends empty (as clip_uv would find)
+        cnt = 0;
+        break;
+      }
       cnt = clip_uv(pc, dd, cnt, buf[1 - cur]);
       cur = 1 - cur;
     }
