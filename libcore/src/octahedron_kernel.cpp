@@ -120,6 +120,7 @@ struct Table {
   double d[6][8];           // signed distance of own vertex v to the other's plane g [d_p]
   std::uint32_t out[6];     // bit g set: d[v][g] > tol
   double reach[8];          // max over the OTHER's vertices of their distance to OWN plane g (other table)
+  std::uint32_t reached;    // bit g set: reach[g] ≥ −tol
 };
 
 // Bit g set iff x[g] > tol, for the 8 entries of one table column.
@@ -144,6 +145,22 @@ using V2 = double __attribute__((vector_size(16)));
 
 inline V2 swap_lanes(V2 x) { return V2{x[1], x[0]}; }
 inline void store2(double* dst, V2 x) { __builtin_memcpy(dst, &x, sizeof x); }
+
+// Bit g set iff x[g] ≥ lim (false for NaN), for the 8 entries of one table column.
+inline std::uint32_t at_least_mask(const double* x, double lim) {
+#if defined(__SSE2__)
+  const __m128d tv = _mm_set1_pd(lim);
+  const int m0 = _mm_movemask_pd(_mm_cmpge_pd(_mm_loadu_pd(x), tv));
+  const int m1 = _mm_movemask_pd(_mm_cmpge_pd(_mm_loadu_pd(x + 2), tv));
+  const int m2 = _mm_movemask_pd(_mm_cmpge_pd(_mm_loadu_pd(x + 4), tv));
+  const int m3 = _mm_movemask_pd(_mm_cmpge_pd(_mm_loadu_pd(x + 6), tv));
+  return static_cast<std::uint32_t>(m0 | (m1 << 2) | (m2 << 4) | (m3 << 6));
+#else
+  std::uint32_t m = 0;
+  for (int g = 0; g < 8; ++g) m |= (x[g] >= lim ? 1u : 0u) << g;
+  return m;
+#endif
+}
 
 // rot: the other's body axes in the own frame (columns); c: the other's centre in the own frame. Entry
 // d[v][g] is ±R n_g·e_k − (n_g·c + r_in) with n_g the other's unit normal g, built from the four normals of
@@ -188,6 +205,7 @@ using TableMap = Eigen::Map<const Eigen::Matrix<double, 8, 6>>;
 
 inline void fill_reach(const Table& other, Table& own) {
   Eigen::Map<Eigen::Matrix<double, 8, 1>>(own.reach) = TableMap(&other.d[0][0]).rowwise().maxCoeff();
+  own.reached = at_least_mask(own.reach, -kInsideTol);
 }
 
 // Surface integrals over one grain's immersed faces, in its body frame, in reduced units: area2 = Σ a_f/A_f,
@@ -275,8 +293,9 @@ void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, d
   std::uint32_t active = 0;
   for (int f = 0; f < 8; ++f) {
     const std::uint32_t outside = t.out[(f >> 2) & 1] & t.out[2 + ((f >> 1) & 1)] & t.out[4 + (f & 1)];
-    active |= static_cast<std::uint32_t>((t.reach[f] >= -kInsideTol) & (outside == 0)) << f;
+    active |= static_cast<std::uint32_t>(outside == 0) << f;
   }
+  active &= t.reached;
   // The primary plane: the other's plane the own grain penetrates least deeply (largest minimum vertex
   // distance). At small overlaps it is the plane that cuts the faces down to the overlap, so it is clipped
   // first and the other planes of a face then mostly find nothing outside them (the cheap n_in == cnt path).
