@@ -143,29 +143,45 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
       const double rsum = ri + (octahedra_only ? ws.poses[uj].circumradius : ws.geometry[uj].circumradius);
       ws.contact_of_pair[up] = -1;
       if (!(d.squaredNorm() < rsum * rsum)) continue;  // circumspheres apart (NaN-safe: NaN goes on)
-      // Initialised from the kernel's return value (no default-constructed result to overwrite).
-      PairResult r = octahedra_only ? evaluate_octahedron_pair(ws.poses[ui], ws.poses[uj], d, law)
-                                    : evaluate_pair(ws.geometry[ui], ws.geometry[uj], d, law, classify);
-      if (octahedra_only && classify && r.volume > 0.0)
-        r.type = classify_octahedron_contact(ws.poses[ui], ws.poses[uj], r.s_i);
-      const bool err = (r.flags & kPairErrorMask) != 0;
-      part.flags_or |= r.flags;
-      if (err) ++part.n_errors;
-      if (!(r.volume > 0.0) && !err) continue;
-      const std::size_t us = static_cast<std::size_t>(slot);
-      ws.contact_of_pair[up] = static_cast<std::int32_t>(slot);
-      ws.slots[us] = detail::ContactSlot{r.force_i, r.moment_i, r.moment_j, r.flags};
-      ws.slot_volume[us] = r.volume;
-      ws.slot_energy[us] = r.energy;
-      ws.slot_d[us] = d;
-      ws.slot_type[us] = static_cast<std::uint8_t>(r.type);
-      ++slot;
-      if (r.volume > 0.0) {
-        part.energy += r.energy;
-        part.virial.noalias() -= r.force_i * d.transpose();  // F_{i←j} ⊗ (r_i − r_j)
-        part.vmax = std::max(part.vmax, r.volume);
-        ++part.n_contacts;
-        ++part.types[static_cast<std::size_t>(r.type)];
+      // One result of either kernel into the slots: a contact (V > 0) or an error; the vectors and the
+      // energy of anything else are zero (in a PairResult; an OctahedronContact leaves them unset).
+      const auto record = [&](const auto& r, ContactType type) {
+        const bool err = (r.flags & kPairErrorMask) != 0;
+        part.flags_or |= r.flags;
+        if (err) ++part.n_errors;
+        const bool contact = r.volume > 0.0;
+        if (!contact && !err) return;
+        const std::size_t us = static_cast<std::size_t>(slot);
+        ws.contact_of_pair[up] = static_cast<std::int32_t>(slot);
+        if (contact) {
+          ws.slots[us] = detail::ContactSlot{r.force_i, r.moment_i, r.moment_j, r.flags};
+        } else {
+          ws.slots[us] = detail::ContactSlot{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                             Eigen::Vector3d::Zero(), r.flags};
+        }
+        ws.slot_volume[us] = r.volume;
+        ws.slot_energy[us] = contact ? r.energy : 0.0;
+        ws.slot_d[us] = d;
+        ws.slot_type[us] = static_cast<std::uint8_t>(type);
+        ++slot;
+        if (contact) {
+          part.energy += r.energy;
+          part.virial.noalias() -= r.force_i * d.transpose();  // F_{i←j} ⊗ (r_i − r_j)
+          part.vmax = std::max(part.vmax, r.volume);
+          ++part.n_contacts;
+          ++part.types[static_cast<std::size_t>(type)];
+        }
+      };
+      if (octahedra_only) {
+        // The lean form of the octahedron kernel (no PairResult to zero for every candidate pair).
+        const OctahedronPose& pi = ws.poses[ui];
+        const OctahedronPose& pj = ws.poses[uj];
+        detail::OctahedronContact c;
+        detail::octahedron_contact(pi.rotation, pi.circumradius, pj.rotation, pj.circumradius, d, law, c);
+        record(c, classify && c.volume > 0.0 ? classify_octahedron_contact(pi, pj, c.s_i) : ContactType::none);
+      } else {
+        const PairResult r = evaluate_pair(ws.geometry[ui], ws.geometry[uj], d, law, classify);
+        record(r, r.type);
       }
     }
   }

@@ -414,39 +414,44 @@ inline void separated_result(PairResult& r) {
   r = PairResult{};
   r.stage = PairStage::sat_reject;
 }
+inline void separated_result(detail::OctahedronContact& r) {
+  r.volume = 0.0;
+  r.flags = kPairOk;
+  r.n_facets = 0;
+  r.stage = PairStage::sat_reject;
+}
 
-}  // namespace
-
-namespace detail {
-
-PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
-                           const Eigen::Vector3d& d, const ContactLaw& law) {
-  PairResult r;
+// The kernel, writing into a PairResult (default-constructed: all zero) or an OctahedronContact (only
+// volume, flags, stage and n_facets set up front; the vectors are written only for V > 0). The same
+// arithmetic for both, so the results are bitwise the same.
+template <class Out>
+void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
+                          const Eigen::Vector3d& d, const ContactLaw& law, Out& r) {
   if (!d.allFinite()) {
     r.flags |= kPairNonFiniteInput;
-    return r;
+    return;
   }
   const double rsum = R + Rj;
-  if (d.squaredNorm() >= rsum * rsum) return r;
+  if (d.squaredNorm() >= rsum * rsum) return;
   r.stage = PairStage::sat_reject;
 
   // First the face of each grain that faces the other (σ = sign of d in its body frame), before Rm is
   // formed: it separates most rejected pairs. Axis u = Q σ: |u·d| = ‖d_body‖₁, h = R, h_other = R' ‖Q'ᵀu‖∞.
   const Eigen::Vector3d da = qi.transpose() * d;  // r_j − r_i in i's body frame
   const double l1a = sum_abs(da);
-  if (l1a >= R + kSqrt3Up * Rj) return r;  // ‖Q_jᵀu‖∞ ≤ ‖u‖₂ = √3: separated whatever Q_j
+  if (l1a >= R + kSqrt3Up * Rj) return;  // ‖Q_jᵀu‖∞ ≤ ‖u‖₂ = √3: separated whatever Q_j
   {
     const Eigen::Vector3d u = std::copysign(1.0, da.x()) * qi.col(0) + std::copysign(1.0, da.y()) * qi.col(1) +
                               std::copysign(1.0, da.z()) * qi.col(2);
-    if (l1a >= R + Rj * max_abs(qj.transpose() * u)) return r;
+    if (l1a >= R + Rj * max_abs(qj.transpose() * u)) return;
   }
   const Eigen::Vector3d db = qj.transpose() * d;  // r_j − r_i in j's body frame
   const double l1b = sum_abs(db);
-  if (l1b >= Rj + kSqrt3Up * R) return r;
+  if (l1b >= Rj + kSqrt3Up * R) return;
   {
     const Eigen::Vector3d u = std::copysign(1.0, db.x()) * qj.col(0) + std::copysign(1.0, db.y()) * qj.col(1) +
                               std::copysign(1.0, db.z()) * qj.col(2);
-    if (l1b >= Rj + R * max_abs(qi.transpose() * u)) return r;
+    if (l1b >= Rj + R * max_abs(qi.transpose() * u)) return;
   }
   const Eigen::Matrix3d rm = qi.transpose() * qj;  // j body → i body
   // Overlap is certain (no separating axis can exist) if a point lies inside both grains: on the centre
@@ -473,10 +478,10 @@ PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Mat
     const Eigen::Vector3d m01 = r0 - r1;
     const double s01 = da.x() + da.y();
     const double t01 = da.x() - da.y();
-    if (std::abs(s01 + da.z()) >= R + Rj * max_abs(p01 + r2)) return r;
-    if (std::abs(s01 - da.z()) >= R + Rj * max_abs(p01 - r2)) return r;
-    if (std::abs(t01 + da.z()) >= R + Rj * max_abs(m01 + r2)) return r;
-    if (std::abs(t01 - da.z()) >= R + Rj * max_abs(m01 - r2)) return r;
+    if (std::abs(s01 + da.z()) >= R + Rj * max_abs(p01 + r2)) return;
+    if (std::abs(s01 - da.z()) >= R + Rj * max_abs(p01 - r2)) return;
+    if (std::abs(t01 + da.z()) >= R + Rj * max_abs(m01 + r2)) return;
+    if (std::abs(t01 - da.z()) >= R + Rj * max_abs(m01 - r2)) return;
     const Eigen::Vector3d c0 = rm.col(0);
     const Eigen::Vector3d c1 = rm.col(1);
     const Eigen::Vector3d c2 = rm.col(2);
@@ -484,13 +489,13 @@ PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Mat
     const Eigen::Vector3d n01 = c0 - c1;
     const double u01 = db.x() + db.y();
     const double w01 = db.x() - db.y();
-    if (std::abs(u01 + db.z()) >= Rj + R * max_abs(q01 + c2)) return r;
-    if (std::abs(u01 - db.z()) >= Rj + R * max_abs(q01 - c2)) return r;
-    if (std::abs(w01 + db.z()) >= Rj + R * max_abs(n01 + c2)) return r;
-    if (std::abs(w01 - db.z()) >= Rj + R * max_abs(n01 - c2)) return r;
+    if (std::abs(u01 + db.z()) >= Rj + R * max_abs(q01 + c2)) return;
+    if (std::abs(u01 - db.z()) >= Rj + R * max_abs(q01 - c2)) return;
+    if (std::abs(w01 + db.z()) >= Rj + R * max_abs(n01 + c2)) return;
+    if (std::abs(w01 - db.z()) >= Rj + R * max_abs(n01 - c2)) return;
   }
   // A separating edge×edge axis: the result of a separated pair (stage sat_reject, nothing else set).
-  if (!certain && facing_edge_axis_separates(rm, da, db, R, Rj)) return r;
+  if (!certain && facing_edge_axis_separates(rm, da, db, R, Rj)) return;
   const auto edge_separated = [&]() { return !certain && edge_axes_separate(rm, da, R, Rj); };
   r.stage = PairStage::clipped;
 
@@ -511,7 +516,7 @@ PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Mat
   r.n_facets = si.n_facets + sj.n_facets;
   if (r.n_facets == 0) {
     if (edge_separated()) separated_result(r);
-    return r;
+    return;
   }
 
   // Back to physical units (i's quantities in i's frame, j's in j's frame).
@@ -528,7 +533,7 @@ PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Mat
   const double area = area_i + area_j;
   if (!(area > 0.0)) {
     if (edge_separated()) separated_result(r);
-    return r;
+    return;
   }
   // o: area-weighted centroid of the overlap surface (i's frame), then in j's frame.
   const Eigen::Vector3d o = (m_i + rm * m_j + area_j * da) / area;
@@ -541,17 +546,17 @@ PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Mat
     r.flags |= kPairNonFiniteInput;
     r.s_i.setZero();
     r.s_j.setZero();
-    return r;
+    return;
   }
   if (!(v > 0.0)) {
     if (edge_separated()) {
       separated_result(r);
-      return r;
+      return;
     }
     if (v < -1e-15) r.flags |= kPairNegativeVolume;
     r.s_i.setZero();
     r.s_j.setZero();
-    return r;
+    return;
   }
   r.volume = v;
   r.t_i.noalias() = qi * t_i;
@@ -562,7 +567,26 @@ PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Mat
   r.force_j = -r.pressure * r.s_j;
   r.moment_i = -r.pressure * r.t_i;
   r.moment_j = -r.pressure * r.t_j;
+}
+
+}  // namespace
+
+namespace detail {
+
+PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
+                           const Eigen::Vector3d& d, const ContactLaw& law) {
+  PairResult r;
+  octahedron_pair_into(qi, R, qj, Rj, d, law, r);
   return r;
+}
+
+void octahedron_contact(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
+                        const Eigen::Vector3d& d, const ContactLaw& law, OctahedronContact& out) {
+  out.volume = 0.0;
+  out.flags = kPairOk;
+  out.n_facets = 0;
+  out.stage = PairStage::circumsphere_reject;
+  octahedron_pair_into(qi, R, qj, Rj, d, law, out);
 }
 
 }  // namespace detail
