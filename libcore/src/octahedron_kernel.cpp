@@ -247,6 +247,27 @@ inline int clip_uv(const V2* p, const double* d, int m, V2* q) {
   return k;
 }
 
+// The bit of the first (lowest-index) largest of 8 values (no NaN).
+inline std::uint32_t first_max_bit(const double* x) {
+#if defined(__SSE2__)
+  const __m128d x0 = _mm_load_pd(x);
+  const __m128d x1 = _mm_load_pd(x + 2);
+  const __m128d x2 = _mm_load_pd(x + 4);
+  const __m128d x3 = _mm_load_pd(x + 6);
+  const __m128d m = _mm_max_pd(_mm_max_pd(x0, x1), _mm_max_pd(x2, x3));
+  const __m128d mm = _mm_max_pd(m, _mm_unpackhi_pd(m, m));
+  const __m128d best = _mm_unpacklo_pd(mm, mm);
+  const int e = _mm_movemask_pd(_mm_cmpeq_pd(x0, best)) | (_mm_movemask_pd(_mm_cmpeq_pd(x1, best)) << 2) |
+                (_mm_movemask_pd(_mm_cmpeq_pd(x2, best)) << 4) | (_mm_movemask_pd(_mm_cmpeq_pd(x3, best)) << 6);
+  const std::uint32_t eq = static_cast<std::uint32_t>(e);
+  return eq & (0u - eq);
+#else
+  int k = 0;
+  for (int g = 1; g < 8; ++g) k = x[g] > x[k] ? g : k;
+  return 1u << k;
+#endif
+}
+
 // clip_uv on the face triangle (0,0), (1,0), (0,1) with corner distances d0, d1, d2: the same vertices in
 // the same order, bit for bit (pa + t (pb − pa) with these corners is (0, 1 − t), (t, 0), (1 − t, t)),
 // without the loads and the vector arithmetic of the general loop.
@@ -291,9 +312,12 @@ void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, d
   }
   // Faces to clip: the other grain reaches the face plane and no single plane has the face outside.
   std::uint32_t active = 0;
-  for (int f = 0; f < 8; ++f) {
-    const std::uint32_t outside = t.out[(f >> 2) & 1] & t.out[2 + ((f >> 1) & 1)] & t.out[4 + (f & 1)];
-    active |= static_cast<std::uint32_t>(outside == 0) << f;
+  {
+    const std::uint32_t ab[4] = {t.out[0] & t.out[2], t.out[0] & t.out[3], t.out[1] & t.out[2], t.out[1] & t.out[3]};
+    for (int f = 0; f < 8; ++f) {
+      const std::uint32_t outside = ab[f >> 1] & t.out[4 + (f & 1)];  // corners v0, v1 | v2 of face f
+      active |= static_cast<std::uint32_t>(outside == 0) << f;
+    }
   }
   active &= t.reached;
   // The primary plane: the other's plane the own grain penetrates least deeply (largest minimum vertex
@@ -301,14 +325,10 @@ void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, d
   // first and the other planes of a face then mostly find nothing outside them (the cheap n_in == cnt path).
   std::uint32_t primary_bit = 0;
   {
-    const Eigen::Matrix<double, 8, 1> depth = TableMap(&t.d[0][0]).rowwise().minCoeff();
-    int primary = 0;
-    double best = depth[0];
-    for (int g = 1; g < 8; ++g) {
-      primary = depth[g] > best ? g : primary;
-      best = depth[g] > best ? depth[g] : best;
-    }
-    primary_bit = 1u << primary;
+    alignas(16) double depth[8];
+    Eigen::Map<Eigen::Matrix<double, 8, 1>> depth_map(depth);
+    depth_map = TableMap(&t.d[0][0]).rowwise().minCoeff();
+    primary_bit = first_max_bit(depth);
   }
   constexpr int kBuf = 2 * kMaxPoly + 1;
   const double area_scale_tol = -1e-12 / (kFaceAreaPerR2 * r_own * r_own);
@@ -341,13 +361,14 @@ void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, d
     // it straddles; a plane is linear in (u, v) with the corner distances as coefficients.
     V2 buf[2][kBuf];
     double dd[kBuf];
-    buf[0][0] = V2{0.0, 0.0};
-    buf[0][1] = V2{1.0, 0.0};
-    buf[0][2] = V2{0.0, 1.0};
     int cnt = 3;
     int cur = 0;
     std::uint32_t mask = t.out[v0] | t.out[v1] | t.out[v2];
-    if (mask != 0) {
+    if (mask == 0) {  // the whole face is inside the other grain
+      buf[0][0] = V2{0.0, 0.0};
+      buf[0][1] = V2{1.0, 0.0};
+      buf[0][2] = V2{0.0, 1.0};
+    } else {
       // The first plane (the primary one if the face straddles it, else the lowest): the corner distances
       // are the table entries themselves (one is outside).
       const std::uint32_t first = (mask & primary_bit) != 0 ? primary_bit : (mask & (0u - mask));
