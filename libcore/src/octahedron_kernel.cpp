@@ -162,6 +162,22 @@ inline std::uint32_t at_least_mask(const double* x, double lim) {
 #endif
 }
 
+// above_mask(x, kInsideTol) of one table column held in four lane pairs (planes 0–1, 2–3, 4–5, 6–7), with
+// two compare results packed per movmskps.
+inline std::uint32_t above_mask(V2 x01, V2 x23, V2 x45, V2 x67) {
+#if defined(__SSE2__)
+  const __m128d tv = _mm_set1_pd(kInsideTol);
+  const __m128 lo = _mm_shuffle_ps(_mm_castpd_ps(_mm_cmpgt_pd(reinterpret_cast<__m128d>(x01), tv)),
+                                   _mm_castpd_ps(_mm_cmpgt_pd(reinterpret_cast<__m128d>(x23), tv)), _MM_SHUFFLE(2, 0, 2, 0));
+  const __m128 hi = _mm_shuffle_ps(_mm_castpd_ps(_mm_cmpgt_pd(reinterpret_cast<__m128d>(x45), tv)),
+                                   _mm_castpd_ps(_mm_cmpgt_pd(reinterpret_cast<__m128d>(x67), tv)), _MM_SHUFFLE(2, 0, 2, 0));
+  return static_cast<std::uint32_t>(_mm_movemask_ps(lo) | (_mm_movemask_ps(hi) << 4));
+#else
+  const double x[8] = {x01[0], x01[1], x23[0], x23[1], x45[0], x45[1], x67[0], x67[1]};
+  return above_mask(x, kInsideTol);
+#endif
+}
+
 // rot: the other's body axes in the own frame (columns); c: the other's centre in the own frame. Entry
 // d[v][g] is ±R n_g·e_k − (n_g·c + r_in) with n_g the other's unit normal g, built from the four normals of
 // σx = +1 (n_{7−g} = −n_g) in SSE2-width lane pairs of planes (0,1) (2,3), reversed for (4,5) (6,7).
@@ -188,16 +204,25 @@ inline void fill_table(const Eigen::Matrix3d& rot, const Eigen::Vector3d& c, dou
     const V2 rn10 = swap_lanes(rn01);
     double* dp = t.d[2 * k];      // +R e_k
     double* dm = t.d[2 * k + 1];  // −R e_k
-    store2(dp, rn01 - op01);
-    store2(dp + 2, rn23 - op23);
-    store2(dp + 4, -rn32 - om32);
-    store2(dp + 6, -rn10 - om10);
-    store2(dm, -rn01 - op01);
-    store2(dm + 2, -rn23 - op23);
-    store2(dm + 4, rn32 - om32);
-    store2(dm + 6, rn10 - om10);
+    const V2 p0 = rn01 - op01;
+    const V2 p1 = rn23 - op23;
+    const V2 p2 = -rn32 - om32;
+    const V2 p3 = -rn10 - om10;
+    const V2 m0 = -rn01 - op01;
+    const V2 m1 = -rn23 - op23;
+    const V2 m2 = rn32 - om32;
+    const V2 m3 = rn10 - om10;
+    store2(dp, p0);
+    store2(dp + 2, p1);
+    store2(dp + 4, p2);
+    store2(dp + 6, p3);
+    store2(dm, m0);
+    store2(dm + 2, m1);
+    store2(dm + 4, m2);
+    store2(dm + 6, m3);
+    t.out[2 * k] = above_mask(p0, p1, p2, p3);
+    t.out[2 * k + 1] = above_mask(m0, m1, m2, m3);
   }
-  for (int v = 0; v < 6; ++v) t.out[v] = above_mask(t.d[v], kInsideTol);
 }
 
 // d[v][g] seen as an 8×6 column-major matrix (g fastest), for SSE2-width column reductions.
@@ -420,12 +445,13 @@ void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, d
     const double mv = mm[1] * (1.0 / 3.0);
     if (a2 < area_scale_tol) side.flags |= kPairNegativeFacetArea;
     // c_f = R σ ⊙ (1 − ū − v̄, ū, v̄): first moment / (A_f R) = σ ⊙ (a2 − mu − mv, mu, mv).
-    const Eigen::Vector3d sig(sx, sy, sz);
-    const Eigen::Vector3d mom(sx * (a2 - mu - mv), sy * mu, sz * mv);
+    // mom × σ written out: the products with the ±1 entries are exact, so these are the bits of the cross
+    // product (e.g. mom_y σ_z − mom_z σ_y = σ_y σ_z (mu − mv)).
+    const double w = a2 - mu - mv;
     side.area2 += a2;
-    side.s += a2 * sig;
-    side.m += mom;
-    side.t += mom.cross(sig);
+    side.s += Eigen::Vector3d(sx * a2, sy * a2, sz * a2);
+    side.m += Eigen::Vector3d(sx * w, sy * mu, sz * mv);
+    side.t += Eigen::Vector3d((sy * sz) * (mu - mv), (sx * sz) * (mv - w), (sx * sy) * (w - mu));
     ++side.n_facets;
   }
 }
