@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 
 #if defined(__SSE2__)
@@ -323,7 +324,7 @@ inline int clip_unit_triangle(double d0, double d1, double d2, V2* q) {
 // Clips the 8 faces of the own grain by the other's planes. `coplanar_rule`: apply the same-normal coplanar
 // rule (for j's faces; `rot` = i's axes in j's frame, for the normals).
 void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, double r_own, Side& side) {
-  std::uint32_t on[6] = {0, 0, 0, 0, 0, 0};
+  std::uint32_t on[6];  // read only if any_on
   bool any_on = false;
   if (coplanar_rule) {
     if (TableMap(&t.d[0][0]).cwiseAbs().minCoeff() <= kInsideTol) {
@@ -611,7 +612,7 @@ void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matr
   r.pressure = law.modulus * v / law.normalising_volume;
   r.energy = 0.5 * law.modulus * v * v / law.normalising_volume;
   r.force_i = -r.pressure * r.s_i;
-  r.force_j = -r.pressure * r.s_j;
+  if constexpr (std::is_same_v<Out, PairResult>) r.force_j = -r.pressure * r.s_j;  // = −F_i to round-off
   r.moment_i = -r.pressure * r.t_i;
   r.moment_j = -r.pressure * r.t_j;
 }

@@ -55,16 +55,16 @@ namespace detail {
 PairResult octahedron_pair(const Eigen::Matrix3d& q_i, double r_i, const Eigen::Matrix3d& q_j, double r_j,
                            const Eigen::Vector3d& d_ij, const ContactLaw& law);
 
-/// The fields of a PairResult that the configuration loop (evaluate_configuration) reads, without the
+/// The fields of a PairResult that the configuration loop (evaluate_configuration) needs, without the
 /// zero-initialisation of a whole PairResult for every candidate pair. volume, flags, stage and n_facets are
 /// always set; the vectors, energy and pressure only if volume > 0 (a PairResult has them zero otherwise).
-/// Bitwise the values of octahedron_pair.
+/// No force_j (the loop uses F_{j←i} = −F_{i←j}). Bitwise the values of octahedron_pair.
 struct OctahedronContact {
   double volume;
   double energy;
   double pressure;
   Eigen::Vector3d s_i, s_j, t_i, t_j;
-  Eigen::Vector3d force_i, force_j, moment_i, moment_j;
+  Eigen::Vector3d force_i, moment_i, moment_j;
   PairStage stage;
   std::uint32_t flags;
   int n_facets;
