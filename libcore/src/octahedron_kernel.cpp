@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <utility>
 
 #if defined(__SSE2__)
@@ -120,6 +121,7 @@ struct Table {
   double d[6][8];           // signed distance of own vertex v to the other's plane g [d_p]
   std::uint32_t out[6];     // bit g set: d[v][g] > tol
   double reach[8];          // max over the OTHER's vertices of their distance to OWN plane g (other table)
+  std::uint32_t reached;    // bit g set: reach[g] ≥ −tol
 };
 
 // Bit g set iff x[g] > tol, for the 8 entries of one table column.
@@ -138,8 +140,48 @@ inline std::uint32_t above_mask(const double* x, double tol) {
 #endif
 }
 
-// rot: the other's body axes in the own frame (columns); c: the other's centre in the own frame. Column v of
-// the table (8 planes, SSE2-width packets) is ±R n_·k − (n_·c + r_in) with n the other's unit normals.
+// A pair of doubles as a GCC/Clang vector (SSE2 width, no -march needed; the arithmetic is lane-wise, so
+// the results are those of scalar code).
+using V2 = double __attribute__((vector_size(16)));
+
+inline V2 swap_lanes(V2 x) { return V2{x[1], x[0]}; }
+inline void store2(double* dst, V2 x) { __builtin_memcpy(dst, &x, sizeof x); }
+
+// Bit g set iff x[g] ≥ lim (false for NaN), for the 8 entries of one table column.
+inline std::uint32_t at_least_mask(const double* x, double lim) {
+#if defined(__SSE2__)
+  const __m128d tv = _mm_set1_pd(lim);
+  const int m0 = _mm_movemask_pd(_mm_cmpge_pd(_mm_loadu_pd(x), tv));
+  const int m1 = _mm_movemask_pd(_mm_cmpge_pd(_mm_loadu_pd(x + 2), tv));
+  const int m2 = _mm_movemask_pd(_mm_cmpge_pd(_mm_loadu_pd(x + 4), tv));
+  const int m3 = _mm_movemask_pd(_mm_cmpge_pd(_mm_loadu_pd(x + 6), tv));
+  return static_cast<std::uint32_t>(m0 | (m1 << 2) | (m2 << 4) | (m3 << 6));
+#else
+  std::uint32_t m = 0;
+  for (int g = 0; g < 8; ++g) m |= (x[g] >= lim ? 1u : 0u) << g;
+  return m;
+#endif
+}
+
+// above_mask(x, kInsideTol) of one table column held in four lane pairs (planes 0–1, 2–3, 4–5, 6–7), with
+// two compare results packed per movmskps.
+inline std::uint32_t above_mask(V2 x01, V2 x23, V2 x45, V2 x67) {
+#if defined(__SSE2__)
+  const __m128d tv = _mm_set1_pd(kInsideTol);
+  const __m128 lo = _mm_shuffle_ps(_mm_castpd_ps(_mm_cmpgt_pd(reinterpret_cast<__m128d>(x01), tv)),
+                                   _mm_castpd_ps(_mm_cmpgt_pd(reinterpret_cast<__m128d>(x23), tv)), _MM_SHUFFLE(2, 0, 2, 0));
+  const __m128 hi = _mm_shuffle_ps(_mm_castpd_ps(_mm_cmpgt_pd(reinterpret_cast<__m128d>(x45), tv)),
+                                   _mm_castpd_ps(_mm_cmpgt_pd(reinterpret_cast<__m128d>(x67), tv)), _MM_SHUFFLE(2, 0, 2, 0));
+  return static_cast<std::uint32_t>(_mm_movemask_ps(lo) | (_mm_movemask_ps(hi) << 4));
+#else
+  const double x[8] = {x01[0], x01[1], x23[0], x23[1], x45[0], x45[1], x67[0], x67[1]};
+  return above_mask(x, kInsideTol);
+#endif
+}
+
+// rot: the other's body axes in the own frame (columns); c: the other's centre in the own frame. Entry
+// d[v][g] is ±R n_g·e_k − (n_g·c + r_in) with n_g the other's unit normal g, built from the four normals of
+// σx = +1 (n_{7−g} = −n_g) in SSE2-width lane pairs of planes (0,1) (2,3), reversed for (4,5) (6,7).
 inline void fill_table(const Eigen::Matrix3d& rot, const Eigen::Vector3d& c, double r_own, double r_in_other,
                        Table& t) {
   const Eigen::Vector3d p = rot.col(0) + rot.col(1);
@@ -149,22 +191,39 @@ inline void fill_table(const Eigen::Matrix3d& rot, const Eigen::Vector3d& c, dou
   n[1] = (p - rot.col(2)) * kInvSqrt3;
   n[2] = (m + rot.col(2)) * kInvSqrt3;
   n[3] = (m - rot.col(2)) * kInvSqrt3;
-  Eigen::Matrix<double, 8, 3> nm;   // row g: the other's unit normal of face g; row 7 − g = −row g
-  Eigen::Matrix<double, 8, 1> off;  // plane g: n_g·x ≤ n_g·c + r_in
-  for (int g = 0; g < 4; ++g) {
-    nm.row(g) = n[g].transpose();
-    nm.row(7 - g) = -n[g].transpose();
-    const double e = n[g].dot(c);
-    off[g] = e + r_in_other;
-    off[7 - g] = r_in_other - e;
-  }
-  Eigen::Map<Eigen::Matrix<double, 8, 6>> dm(&t.d[0][0]);
+  double e[4];
+  for (int g = 0; g < 4; ++g) e[g] = n[g].dot(c);
+  const V2 rin = {r_in_other, r_in_other};
+  const V2 op01 = V2{e[0], e[1]} + rin;              // offsets of planes 0, 1
+  const V2 op23 = V2{e[2], e[3]} + rin;              // 2, 3
+  const V2 om32 = rin - V2{e[3], e[2]};              // 4, 5 (= 7 − 3, 7 − 2)
+  const V2 om10 = rin - V2{e[1], e[0]};              // 6, 7
   for (int k = 0; k < 3; ++k) {
-    const Eigen::Matrix<double, 8, 1> rn = r_own * nm.col(k);
-    dm.col(2 * k) = rn - off;     // +R e_k
-    dm.col(2 * k + 1) = -rn - off;  // −R e_k
+    const V2 rn01 = r_own * V2{n[0][k], n[1][k]};
+    const V2 rn23 = r_own * V2{n[2][k], n[3][k]};
+    const V2 rn32 = swap_lanes(rn23);
+    const V2 rn10 = swap_lanes(rn01);
+    double* dp = t.d[2 * k];      // +R e_k
+    double* dm = t.d[2 * k + 1];  // −R e_k
+    const V2 p0 = rn01 - op01;
+    const V2 p1 = rn23 - op23;
+    const V2 p2 = -rn32 - om32;
+    const V2 p3 = -rn10 - om10;
+    const V2 m0 = -rn01 - op01;
+    const V2 m1 = -rn23 - op23;
+    const V2 m2 = rn32 - om32;
+    const V2 m3 = rn10 - om10;
+    store2(dp, p0);
+    store2(dp + 2, p1);
+    store2(dp + 4, p2);
+    store2(dp + 6, p3);
+    store2(dm, m0);
+    store2(dm + 2, m1);
+    store2(dm + 4, m2);
+    store2(dm + 6, m3);
+    t.out[2 * k] = above_mask(p0, p1, p2, p3);
+    t.out[2 * k + 1] = above_mask(m0, m1, m2, m3);
   }
-  for (int v = 0; v < 6; ++v) t.out[v] = above_mask(t.d[v], kInsideTol);
 }
 
 // d[v][g] seen as an 8×6 column-major matrix (g fastest), for SSE2-width column reductions.
@@ -172,6 +231,7 @@ using TableMap = Eigen::Map<const Eigen::Matrix<double, 8, 6>>;
 
 inline void fill_reach(const Table& other, Table& own) {
   Eigen::Map<Eigen::Matrix<double, 8, 1>>(own.reach) = TableMap(&other.d[0][0]).rowwise().maxCoeff();
+  own.reached = at_least_mask(own.reach, -kInsideTol);
 }
 
 // Surface integrals over one grain's immersed faces, in its body frame, in reduced units: area2 = Σ a_f/A_f,
@@ -185,9 +245,7 @@ struct Side {
   std::uint32_t flags = kPairOk;
 };
 
-// A barycentric point (u, v) of a face, as a GCC/Clang vector of two doubles (SSE2 width, no -march
-// needed; the arithmetic is lane-wise, so the results are those of scalar code).
-using V2 = double __attribute__((vector_size(16)));
+// A barycentric point (u, v) of a face is a V2.
 
 // Sutherland–Hodgman on a barycentric polygon (u, v) with vertex distances d (inside: d ≤ tol), without
 // data-dependent branches (every candidate is written, the output index advances by the predicate). The
@@ -215,10 +273,58 @@ inline int clip_uv(const V2* p, const double* d, int m, V2* q) {
   return k;
 }
 
+// The bit of the first (lowest-index) largest of 8 values (no NaN).
+inline std::uint32_t first_max_bit(const double* x) {
+#if defined(__SSE2__)
+  const __m128d x0 = _mm_load_pd(x);
+  const __m128d x1 = _mm_load_pd(x + 2);
+  const __m128d x2 = _mm_load_pd(x + 4);
+  const __m128d x3 = _mm_load_pd(x + 6);
+  const __m128d m = _mm_max_pd(_mm_max_pd(x0, x1), _mm_max_pd(x2, x3));
+  const __m128d mm = _mm_max_pd(m, _mm_unpackhi_pd(m, m));
+  const __m128d best = _mm_unpacklo_pd(mm, mm);
+  const int e = _mm_movemask_pd(_mm_cmpeq_pd(x0, best)) | (_mm_movemask_pd(_mm_cmpeq_pd(x1, best)) << 2) |
+                (_mm_movemask_pd(_mm_cmpeq_pd(x2, best)) << 4) | (_mm_movemask_pd(_mm_cmpeq_pd(x3, best)) << 6);
+  const std::uint32_t eq = static_cast<std::uint32_t>(e);
+  return eq & (0u - eq);
+#else
+  int k = 0;
+  for (int g = 1; g < 8; ++g) k = x[g] > x[k] ? g : k;
+  return 1u << k;
+#endif
+}
+
+// clip_uv on the face triangle (0,0), (1,0), (0,1) with corner distances d0, d1, d2: the same vertices in
+// the same order, bit for bit (pa + t (pb − pa) with these corners is (0, 1 − t), (t, 0), (1 − t, t)),
+// without the loads and the vector arithmetic of the general loop.
+inline int clip_unit_triangle(double d0, double d1, double d2, V2* q) {
+  const int i0 = static_cast<int>(d0 <= kInsideTol);
+  const int i1 = static_cast<int>(d1 <= kInsideTol);
+  const int i2 = static_cast<int>(d2 <= kInsideTol);
+  // As in clip_uv, a t is used only on an edge whose ends are on opposite sides.
+  const double t20 = d2 / (d2 - d0);
+  const double t01 = d0 / (d0 - d1);
+  const double t12 = d1 / (d1 - d2);
+  int k = 0;
+  q[k] = V2{0.0, 1.0 - t20};
+  k += i2 ^ i0;
+  q[k] = V2{0.0, 0.0};
+  k += i0;
+  q[k] = V2{t01, 0.0};
+  k += i0 ^ i1;
+  q[k] = V2{1.0, 0.0};
+  k += i1;
+  q[k] = V2{1.0 - t12, t12};
+  k += i1 ^ i2;
+  q[k] = V2{0.0, 1.0};
+  k += i2;
+  return k;
+}
+
 // Clips the 8 faces of the own grain by the other's planes. `coplanar_rule`: apply the same-normal coplanar
 // rule (for j's faces; `rot` = i's axes in j's frame, for the normals).
 void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, double r_own, Side& side) {
-  std::uint32_t on[6] = {0, 0, 0, 0, 0, 0};
+  std::uint32_t on[6];  // read only if any_on
   bool any_on = false;
   if (coplanar_rule) {
     if (TableMap(&t.d[0][0]).cwiseAbs().minCoeff() <= kInsideTol) {
@@ -232,9 +338,23 @@ void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, d
   }
   // Faces to clip: the other grain reaches the face plane and no single plane has the face outside.
   std::uint32_t active = 0;
-  for (int f = 0; f < 8; ++f) {
-    const std::uint32_t outside = t.out[(f >> 2) & 1] & t.out[2 + ((f >> 1) & 1)] & t.out[4 + (f & 1)];
-    active |= static_cast<std::uint32_t>((t.reach[f] >= -kInsideTol) & (outside == 0)) << f;
+  {
+    const std::uint32_t ab[4] = {t.out[0] & t.out[2], t.out[0] & t.out[3], t.out[1] & t.out[2], t.out[1] & t.out[3]};
+    for (int f = 0; f < 8; ++f) {
+      const std::uint32_t outside = ab[f >> 1] & t.out[4 + (f & 1)];  // corners v0, v1 | v2 of face f
+      active |= static_cast<std::uint32_t>(outside == 0) << f;
+    }
+  }
+  active &= t.reached;
+  // The primary plane: the other's plane the own grain penetrates least deeply (largest minimum vertex
+  // distance). At small overlaps it is the plane that cuts the faces down to the overlap, so it is clipped
+  // first and the other planes of a face then mostly find nothing outside them (the cheap n_in == cnt path).
+  std::uint32_t primary_bit = 0;
+  {
+    alignas(16) double depth[8];
+    Eigen::Map<Eigen::Matrix<double, 8, 1>> depth_map(depth);
+    depth_map = TableMap(&t.d[0][0]).rowwise().minCoeff();
+    primary_bit = first_max_bit(depth);
   }
   constexpr int kBuf = 2 * kMaxPoly + 1;
   const double area_scale_tol = -1e-12 / (kFaceAreaPerR2 * r_own * r_own);
@@ -267,21 +387,21 @@ void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, d
     // it straddles; a plane is linear in (u, v) with the corner distances as coefficients.
     V2 buf[2][kBuf];
     double dd[kBuf];
-    buf[0][0] = V2{0.0, 0.0};
-    buf[0][1] = V2{1.0, 0.0};
-    buf[0][2] = V2{0.0, 1.0};
     int cnt = 3;
     int cur = 0;
     std::uint32_t mask = t.out[v0] | t.out[v1] | t.out[v2];
-    if (mask != 0) {
-      // The first plane: the corner distances are the table entries themselves (one is outside).
-      const int g = std::countr_zero(mask);
-      dd[0] = t.d[v0][g];
-      dd[1] = t.d[v1][g];
-      dd[2] = t.d[v2][g];
-      cnt = clip_uv(buf[0], dd, 3, buf[1]);
+    if (mask == 0) {  // the whole face is inside the other grain
+      buf[0][0] = V2{0.0, 0.0};
+      buf[0][1] = V2{1.0, 0.0};
+      buf[0][2] = V2{0.0, 1.0};
+    } else {
+      // The first plane (the primary one if the face straddles it, else the lowest): the corner distances
+      // are the table entries themselves (one is outside).
+      const std::uint32_t first = (mask & primary_bit) != 0 ? primary_bit : (mask & (0u - mask));
+      const int g = std::countr_zero(first);
+      cnt = clip_unit_triangle(t.d[v0][g], t.d[v1][g], t.d[v2][g], buf[1]);
       cur = 1;
-      mask &= mask - 1;
+      mask ^= first;
     }
     for (; mask != 0 && cnt >= 3; mask &= mask - 1) {
       if (cnt > kMaxPoly) {
@@ -300,6 +420,10 @@ void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, d
         n_in += static_cast<int>(dd[k] <= kInsideTol);
       }
       if (n_in == cnt) continue;  // an earlier clip already removed the part outside this plane
+      if (n_in == 0) {  // all outside: the face ends empty (as clip_uv would find)
+        cnt = 0;
+        break;
+      }
       cnt = clip_uv(pc, dd, cnt, buf[1 - cur]);
       cur = 1 - cur;
     }
@@ -322,12 +446,13 @@ void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, d
     const double mv = mm[1] * (1.0 / 3.0);
     if (a2 < area_scale_tol) side.flags |= kPairNegativeFacetArea;
     // c_f = R σ ⊙ (1 − ū − v̄, ū, v̄): first moment / (A_f R) = σ ⊙ (a2 − mu − mv, mu, mv).
-    const Eigen::Vector3d sig(sx, sy, sz);
-    const Eigen::Vector3d mom(sx * (a2 - mu - mv), sy * mu, sz * mv);
+    // mom × σ written out: the products with the ±1 entries are exact, so these are the bits of the cross
+    // product (e.g. mom_y σ_z − mom_z σ_y = σ_y σ_z (mu − mv)).
+    const double w = a2 - mu - mv;
     side.area2 += a2;
-    side.s += a2 * sig;
-    side.m += mom;
-    side.t += mom.cross(sig);
+    side.s += Eigen::Vector3d(sx * a2, sy * a2, sz * a2);
+    side.m += Eigen::Vector3d(sx * w, sy * mu, sz * mv);
+    side.t += Eigen::Vector3d((sy * sz) * (mu - mv), (sx * sz) * (mv - w), (sx * sy) * (w - mu));
     ++side.n_facets;
   }
 }
@@ -337,39 +462,44 @@ inline void separated_result(PairResult& r) {
   r = PairResult{};
   r.stage = PairStage::sat_reject;
 }
+inline void separated_result(detail::OctahedronContact& r) {
+  r.volume = 0.0;
+  r.flags = kPairOk;
+  r.n_facets = 0;
+  r.stage = PairStage::sat_reject;
+}
 
-}  // namespace
-
-namespace detail {
-
-PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
-                           const Eigen::Vector3d& d, const ContactLaw& law) {
-  PairResult r;
+// The kernel, writing into a PairResult (default-constructed: all zero) or an OctahedronContact (only
+// volume, flags, stage and n_facets set up front; the vectors are written only for V > 0). The same
+// arithmetic for both, so the results are bitwise the same.
+template <class Out>
+void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
+                          const Eigen::Vector3d& d, const ContactLaw& law, Out& r) {
   if (!d.allFinite()) {
     r.flags |= kPairNonFiniteInput;
-    return r;
+    return;
   }
   const double rsum = R + Rj;
-  if (d.squaredNorm() >= rsum * rsum) return r;
+  if (d.squaredNorm() >= rsum * rsum) return;
   r.stage = PairStage::sat_reject;
 
   // First the face of each grain that faces the other (σ = sign of d in its body frame), before Rm is
   // formed: it separates most rejected pairs. Axis u = Q σ: |u·d| = ‖d_body‖₁, h = R, h_other = R' ‖Q'ᵀu‖∞.
   const Eigen::Vector3d da = qi.transpose() * d;  // r_j − r_i in i's body frame
   const double l1a = sum_abs(da);
-  if (l1a >= R + kSqrt3Up * Rj) return r;  // ‖Q_jᵀu‖∞ ≤ ‖u‖₂ = √3: separated whatever Q_j
+  if (l1a >= R + kSqrt3Up * Rj) return;  // ‖Q_jᵀu‖∞ ≤ ‖u‖₂ = √3: separated whatever Q_j
   {
     const Eigen::Vector3d u = std::copysign(1.0, da.x()) * qi.col(0) + std::copysign(1.0, da.y()) * qi.col(1) +
                               std::copysign(1.0, da.z()) * qi.col(2);
-    if (l1a >= R + Rj * max_abs(qj.transpose() * u)) return r;
+    if (l1a >= R + Rj * max_abs(qj.transpose() * u)) return;
   }
   const Eigen::Vector3d db = qj.transpose() * d;  // r_j − r_i in j's body frame
   const double l1b = sum_abs(db);
-  if (l1b >= Rj + kSqrt3Up * R) return r;
+  if (l1b >= Rj + kSqrt3Up * R) return;
   {
     const Eigen::Vector3d u = std::copysign(1.0, db.x()) * qj.col(0) + std::copysign(1.0, db.y()) * qj.col(1) +
                               std::copysign(1.0, db.z()) * qj.col(2);
-    if (l1b >= Rj + R * max_abs(qi.transpose() * u)) return r;
+    if (l1b >= Rj + R * max_abs(qi.transpose() * u)) return;
   }
   const Eigen::Matrix3d rm = qi.transpose() * qj;  // j body → i body
   // Overlap is certain (no separating axis can exist) if a point lies inside both grains: on the centre
@@ -396,10 +526,10 @@ PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Mat
     const Eigen::Vector3d m01 = r0 - r1;
     const double s01 = da.x() + da.y();
     const double t01 = da.x() - da.y();
-    if (std::abs(s01 + da.z()) >= R + Rj * max_abs(p01 + r2)) return r;
-    if (std::abs(s01 - da.z()) >= R + Rj * max_abs(p01 - r2)) return r;
-    if (std::abs(t01 + da.z()) >= R + Rj * max_abs(m01 + r2)) return r;
-    if (std::abs(t01 - da.z()) >= R + Rj * max_abs(m01 - r2)) return r;
+    if (std::abs(s01 + da.z()) >= R + Rj * max_abs(p01 + r2)) return;
+    if (std::abs(s01 - da.z()) >= R + Rj * max_abs(p01 - r2)) return;
+    if (std::abs(t01 + da.z()) >= R + Rj * max_abs(m01 + r2)) return;
+    if (std::abs(t01 - da.z()) >= R + Rj * max_abs(m01 - r2)) return;
     const Eigen::Vector3d c0 = rm.col(0);
     const Eigen::Vector3d c1 = rm.col(1);
     const Eigen::Vector3d c2 = rm.col(2);
@@ -407,13 +537,13 @@ PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Mat
     const Eigen::Vector3d n01 = c0 - c1;
     const double u01 = db.x() + db.y();
     const double w01 = db.x() - db.y();
-    if (std::abs(u01 + db.z()) >= Rj + R * max_abs(q01 + c2)) return r;
-    if (std::abs(u01 - db.z()) >= Rj + R * max_abs(q01 - c2)) return r;
-    if (std::abs(w01 + db.z()) >= Rj + R * max_abs(n01 + c2)) return r;
-    if (std::abs(w01 - db.z()) >= Rj + R * max_abs(n01 - c2)) return r;
+    if (std::abs(u01 + db.z()) >= Rj + R * max_abs(q01 + c2)) return;
+    if (std::abs(u01 - db.z()) >= Rj + R * max_abs(q01 - c2)) return;
+    if (std::abs(w01 + db.z()) >= Rj + R * max_abs(n01 + c2)) return;
+    if (std::abs(w01 - db.z()) >= Rj + R * max_abs(n01 - c2)) return;
   }
   // A separating edge×edge axis: the result of a separated pair (stage sat_reject, nothing else set).
-  if (!certain && facing_edge_axis_separates(rm, da, db, R, Rj)) return r;
+  if (!certain && facing_edge_axis_separates(rm, da, db, R, Rj)) return;
   const auto edge_separated = [&]() { return !certain && edge_axes_separate(rm, da, R, Rj); };
   r.stage = PairStage::clipped;
 
@@ -434,7 +564,7 @@ PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Mat
   r.n_facets = si.n_facets + sj.n_facets;
   if (r.n_facets == 0) {
     if (edge_separated()) separated_result(r);
-    return r;
+    return;
   }
 
   // Back to physical units (i's quantities in i's frame, j's in j's frame).
@@ -451,7 +581,7 @@ PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Mat
   const double area = area_i + area_j;
   if (!(area > 0.0)) {
     if (edge_separated()) separated_result(r);
-    return r;
+    return;
   }
   // o: area-weighted centroid of the overlap surface (i's frame), then in j's frame.
   const Eigen::Vector3d o = (m_i + rm * m_j + area_j * da) / area;
@@ -464,17 +594,17 @@ PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Mat
     r.flags |= kPairNonFiniteInput;
     r.s_i.setZero();
     r.s_j.setZero();
-    return r;
+    return;
   }
   if (!(v > 0.0)) {
     if (edge_separated()) {
       separated_result(r);
-      return r;
+      return;
     }
     if (v < -1e-15) r.flags |= kPairNegativeVolume;
     r.s_i.setZero();
     r.s_j.setZero();
-    return r;
+    return;
   }
   r.volume = v;
   r.t_i.noalias() = qi * t_i;
@@ -482,10 +612,29 @@ PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Mat
   r.pressure = law.modulus * v / law.normalising_volume;
   r.energy = 0.5 * law.modulus * v * v / law.normalising_volume;
   r.force_i = -r.pressure * r.s_i;
-  r.force_j = -r.pressure * r.s_j;
+  if constexpr (std::is_same_v<Out, PairResult>) r.force_j = -r.pressure * r.s_j;  // = −F_i to round-off
   r.moment_i = -r.pressure * r.t_i;
   r.moment_j = -r.pressure * r.t_j;
+}
+
+}  // namespace
+
+namespace detail {
+
+PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
+                           const Eigen::Vector3d& d, const ContactLaw& law) {
+  PairResult r;
+  octahedron_pair_into(qi, R, qj, Rj, d, law, r);
   return r;
+}
+
+void octahedron_contact(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
+                        const Eigen::Vector3d& d, const ContactLaw& law, OctahedronContact& out) {
+  out.volume = 0.0;
+  out.flags = kPairOk;
+  out.n_facets = 0;
+  out.stage = PairStage::circumsphere_reject;
+  octahedron_pair_into(qi, R, qj, Rj, d, law, out);
 }
 
 }  // namespace detail
