@@ -142,7 +142,7 @@ class Checks:
             p = os.path.join(self.outdir, group, "fit_partial.json")
         if not os.path.exists(p):
             return {}
-        return {os.path.normpath(r["input"]): r for r in load_json(p).get("runs", [])}
+        return {os.path.realpath(r["input"]): r for r in load_json(p).get("runs", [])}
 
     def by_sigma(self, runs):
         out = {}
@@ -170,7 +170,7 @@ class Checks:
         fits = self.fit_runs(group)
         conv, r2 = [], []
         for r in runs:
-            f = fits.get(os.path.normpath(os.path.join(r.dir, "uniform.h5")))
+            f = fits.get(os.path.realpath(os.path.join(r.dir, "uniform.h5")))
             if f:
                 conv.append(bool(f["creep_law"].get("converged")))
                 r2.append(float(f["creep_law"].get("r2", float("nan"))))
@@ -188,7 +188,7 @@ class Checks:
         ratio = [v["log_slope_ratio"] for v in per.values()]
         ok = (bool(conv) and all(conv) and min(r2) >= 0.99 and min(late) >= 0.05 and
               all(0.5 <= x <= 2.0 for x in ratio) and spread < 0.25)
-        self.add(1, f"gamma(t) at P = {group}: fast rise on tau_1, then logarithmic growth; gamma ~ sigma_ext", ok,
+        self.add(1, f"gamma(t) in {group}: fast rise on tau_1, then logarithmic growth; gamma ~ sigma_ext", ok,
                  {"fits_converged": f"{sum(conv)}/{len(conv)}", "min_r2": min(r2) if r2 else None,
                   "per_sigma": per, "spread_gamma100_over_sigma": spread},
                  "every Eq. 3 fit converged with R^2 >= 0.99; gamma grows by >= 5% of gamma(100 tau_1) from 10 to "
@@ -217,11 +217,11 @@ class Checks:
             per3[s]["transverse_100"] = etr[-1]
             per3[s]["transverse_20"] = etr[4]
             ok3 = ok3 and abs(etr[0] / exx[0]) < 0.1 and etr[-1] > 0 and etr[-1] > etr[4]
-        self.add(2, f"eps_v at P = {group}: compaction, then dilation", ok2 and bool(per2),
+        self.add(2, f"eps_v in {group}: compaction, then dilation", ok2 and bool(per2),
                  {"per_sigma": per2, "control_abs_eps_v_100": ctrl},
                  "packing-mean eps_v has a negative minimum at t <= 50 tau_1 and rises after it by >= 5% of "
                  "|minimum| and by > 10x the control's |eps_v(100 tau_1)|")
-        self.add(3, f"strain partition at P = {group}: axial early, transverse tensile and growing later",
+        self.add(3, f"strain partition in {group}: axial early, transverse tensile and growing later",
                  ok3 and bool(per3), {"per_sigma": per3},
                  "|E_yy+E_zz|/|E_xx| < 0.1 at 0.01 tau_1; E_yy+E_zz > 0 at 100 tau_1 and larger than at 20 tau_1")
 
@@ -246,14 +246,14 @@ class Checks:
             ok5 = ok5 and sd[80] > sd[10] and al[10] > 0 and al[80] > al[10]
             ok6 = ok6 and all(f == 0 for f in flag.values()) and xi[80] > xi[10]
         have = bool(rows)
-        self.add(4, f"local eps_xx maps at P = {group}, sigma_ext = {self.shown:g}: same-sign regions grow",
+        self.add(4, f"local eps_xx maps in {group}, sigma_ext = {self.shown:g}: same-sign regions grow",
                  ok4 and have, {"per_packing": [{k: v for k, v in r.items() if k != "all_dt"} for r in rows]},
                  "std(eps_xx,i) increases over Delta t = 10, 40, 80 tau_1 and xi(80) > xi(10) with xi(80) >= 2 d_p")
-        self.add(5, f"PDF of eps_xx,i at P = {group}: broadens, alpha > 0 and rising", ok5 and have,
+        self.add(5, f"PDF of eps_xx,i in {group}: broadens, alpha > 0 and rising", ok5 and have,
                  {"per_packing": [{"packing": r["packing"], "std_eps_xx": r["std_eps_xx"], "alpha": r["alpha"]}
                                   for r in rows]},
                  "std(80) > std(10); alpha(10) > 0; alpha(80) > alpha(10)")
-        self.add(6, f"C_gamma(r) at P = {group}: zero crossing at finite xi, xi grows with Delta t", ok6 and have,
+        self.add(6, f"C_gamma(r) in {group}: zero crossing at finite xi, xi grows with Delta t", ok6 and have,
                  {"per_packing": [{"packing": r["packing"], "xi": r["xi"], "xi_flag": r["xi_flag"],
                                    "xi_over_half_wmin": r["xi_over_half_wmin"]} for r in rows],
                   "max_xi_over_half_wmin": max(fs) if fs else None},
@@ -273,7 +273,7 @@ class Checks:
                          "t_peak_R_over_tau1": float(q["t"][kR] / tau1)})
             ok = ok and (v["gamma"][1] < v["gamma"][0.01] and v["D"][1] > v["D"][0.01] and
                          v["R"][1] > v["R"][0.01] and all(v[k][30] < v[k][3] for k in v))
-        self.add(7, f"mean rates at P = {group}, sigma_ext = {self.shown:g}: affine first, non-affine near tau_1",
+        self.add(7, f"mean rates in {group}, sigma_ext = {self.shown:g}: affine first, non-affine near tau_1",
                  ok and bool(rows), {"per_packing": rows},
                  "rate_gamma(tau_1) < rate_gamma(0.01 tau_1) while rate_D and rate_R at tau_1 exceed their values at "
                  "0.01 tau_1; all three smaller at 30 tau_1 than at 3 tau_1")
@@ -287,7 +287,7 @@ class Checks:
                 continue
             a, r2 = {}, []
             for r in runs:
-                f = fits.get(os.path.normpath(os.path.join(r.dir, "uniform.h5")))
+                f = fits.get(os.path.realpath(os.path.join(r.dir, "uniform.h5")))
                 if f and "s_vs_gamma" in f:
                     a.setdefault(r.sigma, []).append(float(f["s_vs_gamma"]["a"]))
                     r2.append(float(f["s_vs_gamma"]["r2"]))
