@@ -42,6 +42,8 @@ if [ ${#main_runs[@]} -eq 0 ]; then
 fi
 G="$OUT/$MAIN"
 TAU1=$(tau1_of "$MAIN")
+FIT="$G/fit.json"  # the group fit; a study stopped before it ran: creepkit-fit over the complete runs
+[ -f "$FIT" ] || FIT="$G/fit_partial.json"
 uniform=()
 for r in "${main_runs[@]}"; do uniform+=("$G/$r/uniform.h5"); done
 shown=""
@@ -49,8 +51,8 @@ for r in "${main_runs[@]}"; do [[ $r == sigma${SHOWN}_* ]] && shown="$G/$r"; don
 [ -n "$shown" ] || shown="$G/${main_runs[-1]}"
 
 echo "== Figs. 1a, 1b: ${#uniform[@]} runs of $MAIN (tau_1 = $TAU1 t_0)"
-$PY "$P/fig1a_gamma.py" "${uniform[@]}" --fit "$G/fit.json" --tau1 "$TAU1" --out "$FIG/fig1a_gamma"
-$PY "$P/fig1b_volumetric.py" "${uniform[@]}" --fit "$G/fit.json" --tau1 "$TAU1" --out "$FIG/fig1b_volumetric"
+$PY "$P/fig1a_gamma.py" "${uniform[@]}" --fit "$FIT" --tau1 "$TAU1" --out "$FIG/fig1a_gamma"
+$PY "$P/fig1b_volumetric.py" "${uniform[@]}" --fit "$FIT" --tau1 "$TAU1" --out "$FIG/fig1b_volumetric"
 echo "== Figs. 2a-c, 3a: $shown"
 $PY "$P/fig2a_maps.py" "$shown/intervals.h5" --trajectory "$shown/traj.h5" --tau1 "$TAU1" --out "$FIG/fig2a_maps"
 $PY "$P/fig2b_pdfs.py" "$shown/intervals.h5" --tau1 "$TAU1" --out "$FIG/fig2b_pdfs"
