@@ -512,11 +512,7 @@ void Study::execute(std::ostream& progress) {
   auto say = [&](const std::string& what, const Step& s, const std::string& extra) {
     if (!opt_.quiet) progress << "creepkit-study: " << std::left << std::setw(7) << what << s.label << extra << std::endl;
   };
-  auto ready = [&](const Step& s) {
-    for (std::size_t d : s.deps)
-      if (steps_[d].state != Step::State::kDone && steps_[d].state != Step::State::kSkipped) return false;
-    return true;
-  };
+  auto ready = [&](const Step& s) { return deps_finished(s); };
   while (true) {
     bool progressed = true;
     while (failure.empty() && progressed) {
@@ -613,14 +609,17 @@ void Study::execute(std::ostream& progress) {
   if (!failure.empty()) throw std::runtime_error(failure);
 }
 
+bool Study::deps_finished(const Step& s) const {
+  for (std::size_t d : s.deps)
+    if (steps_[d].state != Step::State::kDone && steps_[d].state != Step::State::kSkipped) return false;
+  return true;
+}
+
 void Study::summary_only(std::ostream& progress) {
   // A step counts as done when the skip rule would skip it (same command, complete and fresh outputs);
   // everything else stays pending, so its run shows "not run", or "incomplete" with the t/tau_1 it reached.
   for (Step& s : steps_) {
-    bool deps_done = true;
-    for (std::size_t d : s.deps) deps_done = deps_done && (steps_[d].state == Step::State::kDone ||
-                                                          steps_[d].state == Step::State::kSkipped);
-    if (!deps_done) continue;
+    if (!deps_finished(s)) continue;
     if (s.internal) {
       try {
         if (s.internal()) s.state = Step::State::kDone;

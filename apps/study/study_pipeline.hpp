@@ -95,6 +95,7 @@ class Study {
   void execute(std::ostream& progress);
   void dry_run(std::ostream& progress);
   void summary_only(std::ostream& progress);
+  bool deps_finished(const Step& s) const;  ///< every dependency done or skipped
   void write_summary(std::ostream& progress) const;
   void write_stamp(const Step& s, const Command& c, const ChildExit& e) const;
 
