@@ -1,5 +1,7 @@
 #include "frame_export.hpp"
 
+#include "creepkit/core/format.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -15,9 +17,7 @@ void put(std::string& out, double v) {
     return;
   }
   if (v == 0.0) v = 0.0;  // no "-0"
-  char buf[40];
-  const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
-  out.append(buf, static_cast<std::size_t>(n));
+  out += core::format_shortest(v);
 }
 
 void put(std::string& out, std::int64_t v) { out += std::to_string(v); }

@@ -6,7 +6,7 @@
 //   positions x_i = h_tri · wrap(s^u_i) in [0,1)³ of the cell, image counters n_i = s^u_i − wrap(s^u_i),
 //   so the unwrapped position is h_tri (h_tri⁻¹ x_i + n_i) = Qᵀ r^u_i [d_p];
 //   orientations q_i ← q(Qᵀ) ⊗ q_i (body → file frame), canonicalised to w ≥ 0 on output.
-// The origin of the cell is 0 (LAMMPS xlo = ylo = zlo = 0). Numbers are written with %.17g.
+// The origin of the cell is 0 (LAMMPS xlo = ylo = zlo = 0). Numbers are written as the shortest text that reads back exactly (core::format_shortest).
 #include "creepkit/core/frame.hpp"
 #include "creepkit/core/shapes/convex_polyhedron.hpp"
 

@@ -88,13 +88,7 @@ nlohmann::json s_json(const std::optional<SvsGammaResult>& r) {
           {"t_max", r->t_max}};
 }
 
-std::string csv_number(double x) {
-  if (std::isnan(x)) return "nan";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
+std::string csv_number(double x) { return core::format_shortest(x); }
 
 std::string csv_text(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;

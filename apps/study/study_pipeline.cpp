@@ -2,12 +2,12 @@
 
 #include "process_pool.hpp"
 
+#include "creepkit/core/format.hpp"
 #include "creepkit/io/atomic_file.hpp"
 #include "creepkit/io/trajectory_reader.hpp"
 
 #include <unistd.h>
 
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -23,11 +23,7 @@ namespace creepkit::study {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string number_text(double x) {
-  char buf[64];
-  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
+std::string number_text(double x) { return core::format_shortest(x); }
 
 namespace {
 

@@ -1,5 +1,7 @@
 #include "creepkit/io/csv_writer.hpp"
 
+#include "creepkit/core/format.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -29,12 +31,7 @@ void CsvWriter::row(std::span<const double> v) {
                                 " values, the header " + std::to_string(ncol_));
   for (std::size_t k = 0; k < v.size(); ++k) {
     if (k) std::fputc(',', fp_);
-    if (std::isnan(v[k]))
-      std::fputs("nan", fp_);
-    else if (std::isinf(v[k]))
-      std::fputs(v[k] > 0 ? "inf" : "-inf", fp_);
-    else
-      std::fprintf(fp_, "%.17g", v[k]);
+    std::fputs(core::format_shortest(v[k]).c_str(), fp_);
   }
   std::fputc('\n', fp_);
 }

@@ -1,6 +1,6 @@
 #pragma once
 // Plain CSV tables that load in one line (numpy.loadtxt(delimiter=",", skiprows=1), pandas.read_csv):
-// one header row of column names, then rows; numbers at full double precision (%.17g), NaN as "nan".
+// one header row of column names, then rows; numbers as the shortest text that reads back exactly (core::format_shortest), NaN as "nan".
 // Written under a temporary name and renamed on close().
 #include "creepkit/io/atomic_file.hpp"
 
