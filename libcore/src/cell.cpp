@@ -10,25 +10,24 @@
 namespace creepkit::core {
 namespace {
 
-std::string fmt(double x) { return format_number(x, 17); }
 
 void require_finite(const Eigen::Matrix3d& m, const char* who, const char* name) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
       if (!std::isfinite(m(r, c)))
         throw std::invalid_argument(std::string(who) + ": non-finite entry " + name + "(" + std::to_string(r) +
-                                    "," + std::to_string(c) + ") = " + fmt(m(r, c)));
+                                    "," + std::to_string(c) + ") = " + format_number(m(r, c)));
 }
 
 // det h must be positive and not degenerate relative to the vector lengths.
 void require_positive_volume(const Eigen::Matrix3d& h, double det, const char* who) {
   const double scale = h.col(0).norm() * h.col(1).norm() * h.col(2).norm();
   if (!(det > 0.0))
-    throw std::invalid_argument(std::string(who) + ": det h = " + fmt(det) +
+    throw std::invalid_argument(std::string(who) + ": det h = " + format_number(det) +
                                 " must be > 0 (lattice vectors are the columns of h and must be right-handed)");
   if (!(det > 1e-12 * scale))
-    throw std::invalid_argument(std::string(who) + ": degenerate cell, det h = " + fmt(det) +
-                                " against |a1||a2||a3| = " + fmt(scale) + " (lattice vectors nearly coplanar)");
+    throw std::invalid_argument(std::string(who) + ": degenerate cell, det h = " + format_number(det) +
+                                " against |a1||a2||a3| = " + format_number(scale) + " (lattice vectors nearly coplanar)");
 }
 
 }  // namespace
@@ -43,7 +42,7 @@ Cell Cell::from_h(const Eigen::Matrix3d& h) {
   bool ok = false;
   double det_check = 0.0;
   h.computeInverseAndDetWithCheck(inv, det_check, ok, 0.0);
-  if (!ok) throw std::invalid_argument("Cell::from_h: h is not invertible, det h = " + fmt(det));
+  if (!ok) throw std::invalid_argument("Cell::from_h: h is not invertible, det h = " + format_number(det));
   return Cell(h, inv, det);
 }
 
@@ -53,9 +52,9 @@ Cell Cell::restore(const Eigen::Matrix3d& h, const Eigen::Matrix3d& h_inv, doubl
   const double det = h.determinant();
   require_positive_volume(h, det, "Cell::restore");
   const double err = (h * h_inv - Eigen::Matrix3d::Identity()).norm();
-  if (!(err < 1e-10)) throw std::invalid_argument("Cell::restore: h_inv is not the inverse of h, |h h_inv - I| = " + fmt(err));
+  if (!(err < 1e-10)) throw std::invalid_argument("Cell::restore: h_inv is not the inverse of h, |h h_inv - I| = " + format_number(err));
   if (!std::isfinite(volume) || !(std::abs(volume - det) < 1e-10 * std::abs(det)))
-    throw std::invalid_argument("Cell::restore: volume = " + fmt(volume) + " does not match det h = " + fmt(det));
+    throw std::invalid_argument("Cell::restore: volume = " + format_number(volume) + " does not match det h = " + format_number(det));
   return Cell(h, h_inv, volume);
 }
 
@@ -67,7 +66,7 @@ Cell Cell::from_edge_rows(const Eigen::Matrix3d& edges) {
 Cell Cell::from_lammps(double lx, double ly, double lz, double xy, double xz, double yz) {
   for (const auto& [name, v] : {std::pair<const char*, double>{"lx", lx}, {"ly", ly}, {"lz", lz}}) {
     if (!std::isfinite(v) || !(v > 0.0))
-      throw std::invalid_argument(std::string("Cell::from_lammps: ") + name + " = " + fmt(v) + " must be > 0");
+      throw std::invalid_argument(std::string("Cell::from_lammps: ") + name + " = " + format_number(v) + " must be > 0");
   }
   Eigen::Matrix3d h;
   h << lx, xy, xz,  //
@@ -82,7 +81,7 @@ Eigen::Matrix3d sqrtm_spd(const Eigen::Matrix3d& g) {
   if (es.info() != Eigen::Success) throw std::invalid_argument("sqrtm_spd: eigen-decomposition failed");
   const Eigen::Vector3d lam = es.eigenvalues();
   if (!(lam(0) > 0.0))
-    throw std::invalid_argument("sqrtm_spd: non-positive cell, lambda_min(g) = " + fmt(lam(0)) + " must be > 0");
+    throw std::invalid_argument("sqrtm_spd: non-positive cell, lambda_min(g) = " + format_number(lam(0)) + " must be > 0");
   const Eigen::Matrix3d& U = es.eigenvectors();
   Eigen::Matrix3d h = U * lam.cwiseSqrt().asDiagonal() * U.transpose();
   return 0.5 * (h + h.transpose());
@@ -92,17 +91,17 @@ Cell Cell::from_metric(const Eigen::Matrix3d& g_in) {
   require_finite(g_in, "Cell::from_metric", "g");
   const double asym = (g_in - g_in.transpose()).cwiseAbs().maxCoeff();
   if (asym > 1e-12 * g_in.cwiseAbs().maxCoeff())
-    throw std::invalid_argument("Cell::from_metric: g is not symmetric, max |g - g^T| = " + fmt(asym));
+    throw std::invalid_argument("Cell::from_metric: g is not symmetric, max |g - g^T| = " + format_number(asym));
   const Eigen::Matrix3d g = 0.5 * (g_in + g_in.transpose());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(g);
   if (es.info() != Eigen::Success) throw std::invalid_argument("Cell::from_metric: eigen-decomposition failed");
   const Eigen::Vector3d lam = es.eigenvalues();  // ascending
   if (!(lam(0) > 0.0))
-    throw std::invalid_argument("Cell::from_metric: non-positive cell, lambda_min(g) = " + fmt(lam(0)) +
+    throw std::invalid_argument("Cell::from_metric: non-positive cell, lambda_min(g) = " + format_number(lam(0)) +
                                 " must be > 0");
   if (!(lam(0) > 1e-24 * lam(2)))
-    throw std::invalid_argument("Cell::from_metric: degenerate cell, lambda_min(g) = " + fmt(lam(0)) +
-                                " against lambda_max(g) = " + fmt(lam(2)));
+    throw std::invalid_argument("Cell::from_metric: degenerate cell, lambda_min(g) = " + format_number(lam(0)) +
+                                " against lambda_max(g) = " + format_number(lam(2)));
   const Eigen::Matrix3d& U = es.eigenvectors();
   const Eigen::Vector3d root = lam.cwiseSqrt();
   Eigen::Matrix3d h = U * root.asDiagonal() * U.transpose();
@@ -141,9 +140,9 @@ Eigen::Vector3d Cell::min_image(const Eigen::Vector3d& ds) const {
 void Cell::check_cutoff(double cutoff, const std::string& what) const {
   const double half = 0.5 * min_width();
   if (!std::isfinite(cutoff) || !(cutoff > 0.0))
-    throw std::invalid_argument(what + " = " + fmt(cutoff) + " [d_p] must be finite and > 0");
+    throw std::invalid_argument(what + " = " + format_number(cutoff) + " [d_p] must be finite and > 0");
   if (!(cutoff < half))
-    throw std::invalid_argument(what + " = " + fmt(cutoff) + " [d_p] must be < w_min/2 = " + fmt(half) +
+    throw std::invalid_argument(what + " = " + format_number(cutoff) + " [d_p] must be < w_min/2 = " + format_number(half) +
                                 " [d_p] for a valid minimum image (cell too small; use more grains)");
 }
 

@@ -3,6 +3,8 @@
 #include "creepkit/core/contact/octahedron_kernel.hpp"
 #include "creepkit/core/pair_search.hpp"
 
+#include "creepkit/core/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -16,12 +18,6 @@ constexpr std::int64_t kSumBlock = 256;       // grains per fixed summation bloc
 constexpr std::int64_t kChunk = 32;           // grains per dynamic-schedule chunk (load balance only)
 constexpr std::int64_t kParallelMin = 1024;   // below this many grains, loops run serially
 
-std::string fmt(double x) {
-  std::ostringstream os;
-  os.precision(17);
-  os << x;
-  return os.str();
-}
 
 void zero_partial(detail::GrainPartial& p) {
   p.energy = 0.0;
@@ -76,11 +72,11 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
                                 ", state has N = " + std::to_string(n) + " (call NeighborList::update first)");
   if (nl.interaction_range() < model.interaction_range())
     throw std::invalid_argument("evaluate_configuration: neighbour-list interaction range " +
-                                fmt(nl.interaction_range()) + " [d_p] < contact range 2 R_max = " +
-                                fmt(model.interaction_range()) + " [d_p]");
+                                format_number(nl.interaction_range()) + " [d_p] < contact range 2 R_max = " +
+                                format_number(model.interaction_range()) + " [d_p]");
   if (options.check_neighbor_list && nl.needs_rebuild(state.cell, state.s))
     throw std::invalid_argument("evaluate_configuration: neighbour list is stale for this state (a grain moved "
-                                "by more than the allowed drift " + fmt(nl.allowed_drift(state.cell)) +
+                                "by more than the allowed drift " + format_number(nl.allowed_drift(state.cell)) +
                                 " [d_p] since the last build; call NeighborList::update first)");
   // Minimum image must be exact for every interacting pair.
   state.cell.check_cutoff(model.interaction_range(), "contact range 2 R_max");

@@ -1,6 +1,7 @@
 #include "creepkit/core/dynamics/heun.hpp"
 
 #include "creepkit/core/orientation.hpp"
+#include "parallel_threshold.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -9,9 +10,7 @@
 namespace creepkit::core {
 namespace {
 
-// Below this many grains the per-grain loops run serially (thread start-up costs more than the work).
-constexpr std::int64_t kParallelMinGrains = 256;
-
+using detail::kParallelMinGrains;
 void check_rates(const State& x, const StateRates& r) {
   if (r.s_dot.size() != x.size() || r.omega.size() != x.size())
     throw std::invalid_argument("heun_step: rates for " + std::to_string(r.s_dot.size()) + " grains, state has " +

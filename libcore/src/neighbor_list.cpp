@@ -18,7 +18,6 @@ namespace {
 constexpr std::int64_t kBlock = 256;  // grains per parallel block (fixed: layout independent of threads)
 constexpr std::int64_t kParallelMin = 2048;  // below this many grains, loops run serially (no fork cost)
 
-std::string fmt(double x) { return format_number(x, 17); }
 
 // Smallest singular value of F = h h0⁻¹ (the smallest stretch of the affine map since the build).
 double smallest_stretch(const Cell& now, const Cell& build) {
@@ -33,18 +32,18 @@ double smallest_stretch(const Cell& now, const Cell& build) {
 
 NeighborList::NeighborList(double interaction_range, double skin) : r_c_(interaction_range), skin_(skin) {
   if (!std::isfinite(interaction_range) || !(interaction_range > 0.0))
-    throw std::invalid_argument("NeighborList: interaction range = " + fmt(interaction_range) +
+    throw std::invalid_argument("NeighborList: interaction range = " + format_number(interaction_range) +
                                 " must be finite and > 0 [d_p]");
   if (!std::isfinite(skin) || !(skin >= 0.0))
-    throw std::invalid_argument("NeighborList: skin = " + fmt(skin) + " must be finite and >= 0 [d_p]");
+    throw std::invalid_argument("NeighborList: skin = " + format_number(skin) + " must be finite and >= 0 [d_p]");
 }
 
 void NeighborList::build(const Cell& cell, std::span<const Eigen::Vector3d> s) {
   const double r_list = list_radius();
   const double half = 0.5 * cell.min_width();
   if (!(r_list < half))
-    throw std::invalid_argument("NeighborList: list radius r_c + skin = " + fmt(r_c_) + " + " + fmt(skin_) +
-                                " = " + fmt(r_list) + " [d_p] must be < w_min/2 = " + fmt(half) +
+    throw std::invalid_argument("NeighborList: list radius r_c + skin = " + format_number(r_c_) + " + " + format_number(skin_) +
+                                " = " + format_number(r_list) + " [d_p] must be < w_min/2 = " + format_number(half) +
                                 " [d_p] of the current cell (cell too small or too sheared: use more grains "
                                 "or a smaller skin)");
   if (s.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))

@@ -2,6 +2,7 @@
 #include "creepkit/core/format.hpp"
 
 #include "creepkit/core/strain.hpp"
+#include "parallel_threshold.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -9,7 +10,7 @@
 
 namespace creepkit::core {
 namespace {
-constexpr std::int64_t kParallelMinGrains = 256;
+using detail::kParallelMinGrains;
 std::string num(double x) { return format_number(x, 12); }
 
 }  // namespace

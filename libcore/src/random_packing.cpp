@@ -16,7 +16,6 @@
 namespace creepkit::core {
 namespace {
 
-std::string fmt(double x) { return format_number(x, 17); }
 
 // Stream ids of the generator (counter word 1), one per use.
 constexpr std::uint64_t kStreamPosition = 0x7061636b706f73ULL;     // "packpos"
@@ -32,20 +31,20 @@ Eigen::Vector3d clamp_norm(const Eigen::Vector3d& v, double cap) {
 void RandomPackingParams::validate() const {
   if (n < 1) throw std::invalid_argument("RandomPackingParams: n = " + std::to_string(n) + " must be >= 1");
   if (!(packing_fraction > 0.0 && packing_fraction <= 1.0))
-    throw std::invalid_argument("RandomPackingParams: packing_fraction = " + fmt(packing_fraction) +
+    throw std::invalid_argument("RandomPackingParams: packing_fraction = " + format_number(packing_fraction) +
                                 " must be in (0, 1]");
   if (relaxation_steps < 0)
     throw std::invalid_argument("RandomPackingParams: relaxation_steps = " + std::to_string(relaxation_steps) +
                                 " must be >= 0");
   if (!(max_step > 0.0) || !std::isfinite(max_step))
-    throw std::invalid_argument("RandomPackingParams: max_step = " + fmt(max_step) + " must be > 0 [d_p]");
+    throw std::invalid_argument("RandomPackingParams: max_step = " + format_number(max_step) + " must be > 0 [d_p]");
   if (!(mobility > 0.0) || !std::isfinite(mobility))
-    throw std::invalid_argument("RandomPackingParams: mobility = " + fmt(mobility) + " must be > 0 [d_p/(Y d_p^2)]");
+    throw std::invalid_argument("RandomPackingParams: mobility = " + format_number(mobility) + " must be > 0 [d_p/(Y d_p^2)]");
   if (!(target_max_overlap >= 0.0))
-    throw std::invalid_argument("RandomPackingParams: target_max_overlap = " + fmt(target_max_overlap) +
+    throw std::invalid_argument("RandomPackingParams: target_max_overlap = " + format_number(target_max_overlap) +
                                 " must be >= 0 [d_p^3]");
   if (!(skin >= 0.0) || !std::isfinite(skin))
-    throw std::invalid_argument("RandomPackingParams: skin = " + fmt(skin) + " must be >= 0 [d_p]");
+    throw std::invalid_argument("RandomPackingParams: skin = " + format_number(skin) + " must be >= 0 [d_p]");
 }
 
 State make_random_packing(const RandomPackingParams& params, const ContactModel& model, RandomPackingReport* report) {

@@ -1,6 +1,7 @@
 #include "creepkit/core/dynamics/rkc.hpp"
 
 #include "creepkit/core/orientation.hpp"
+#include "parallel_threshold.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -11,9 +12,7 @@
 namespace creepkit::core {
 namespace {
 
-// Below this many grains the per-grain loops run serially (as in heun.cpp).
-constexpr std::int64_t kParallelMinGrains = 256;
-
+using detail::kParallelMinGrains;
 void check_stages(int s) {
   if (s < kRkcMinStages || s > kRkcMaxStages)
     throw std::invalid_argument("RkcIntegrator: stages = " + std::to_string(s) + " must be in [" +

@@ -21,13 +21,6 @@ hid_t checked(hid_t id, const std::string& what) {
   return id;
 }
 
-H5Id vl_string_type() {
-  H5Id t(checked(H5Tcopy(H5T_C_S1), "H5Tcopy"));
-  check(H5Tset_size(t.get(), H5T_VARIABLE), "H5Tset_size");
-  check(H5Tset_cset(t.get(), H5T_CSET_UTF8), "H5Tset_cset");
-  return t;
-}
-
 H5Id scalar_space() { return H5Id(checked(H5Screate(H5S_SCALAR), "H5Screate")); }
 
 void write_attr_raw(hid_t obj, const std::string& name, hid_t type, hid_t space, const void* buf) {
@@ -63,6 +56,14 @@ H5Id writer_fapl() {
 }
 
 }  // namespace
+
+H5Id vl_string_type() {
+  H5Id t(checked(H5Tcopy(H5T_C_S1), "H5Tcopy"));
+  check(H5Tset_size(t.get(), H5T_VARIABLE), "H5Tset_size");
+  check(H5Tset_cset(t.get(), H5T_CSET_UTF8), "H5Tset_cset");
+  return t;
+}
+
 
 void H5Id::reset() {
   if (id_ >= 0) {

@@ -90,6 +90,9 @@ void set_rows(hid_t dset, hsize_t n_rows);
 /// A dataset-transfer property list with a 4 kB type-conversion buffer (HDF5's default, 1 MiB, is
 /// calloc'd on every write that converts, e.g. each variable-length string).
 H5Id small_transfer();
+
+/// A variable-length UTF-8 string type (H5T_C_S1, H5T_VARIABLE), for string attributes and datasets.
+H5Id vl_string_type();
 /// A scalar variable-length UTF-8 string dataset.
 void write_string_dataset(hid_t loc, const std::string& name, const std::string& value);
 std::string read_string_dataset(hid_t dset);

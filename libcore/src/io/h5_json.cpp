@@ -11,13 +11,6 @@ namespace {
 
 using nlohmann::json;
 
-H5Id vl_string_type() {
-  H5Id t(H5Tcopy(H5T_C_S1));
-  H5Tset_size(t.get(), H5T_VARIABLE);
-  H5Tset_cset(t.get(), H5T_CSET_UTF8);
-  return t;
-}
-
 /// Shape of a rectangular nested array of numbers; false if not rectangular or not all numbers.
 bool numeric_shape(const json& a, std::vector<hsize_t>& shape, bool& all_int, std::size_t depth = 0) {
   if (a.is_number()) {

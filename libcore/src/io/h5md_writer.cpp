@@ -22,12 +22,6 @@ constexpr hsize_t kSeriesChunk = 1024;
 constexpr hsize_t kCellChunk = 256;
 constexpr hsize_t kContactChunk = 16384;
 
-struct Series {
-  H5Id step, time, value;
-  bool tensor = false;
-  hsize_t rows = 0;
-};
-
 // Deflate only where a chunk holds exactly one frame (the per-grain arrays): such a chunk is written once.
 // A chunk that collects many appended rows (series, cell, contacts) is rewritten at every append, and a
 // filtered chunk that changes size moves: HDF5 frees its old space and may hand it to the next allocation
@@ -48,6 +42,13 @@ std::string grains_message(const std::string& file, const std::string& what) { r
 }  // namespace
 
 struct H5mdWriter::Impl {
+  // One /observables series: its step, time and value datasets and the rows written so far.
+  struct Series {
+    H5Id step, time, value;
+    bool tensor = false;
+    hsize_t rows = 0;
+  };
+
   std::filesystem::path path;
   std::string file;  // path as string for messages
   H5mdLayout layout;
@@ -529,7 +530,7 @@ void H5mdWriter::append_macro(std::int64_t step, double time, const core::Cell& 
 void H5mdWriter::append_series(const std::string& name, const std::string& unit, std::int64_t step, double time,
                                double value) {
   impl_->check_open();
-  Series& s = impl_->require_series(name, unit, false);
+  Impl::Series& s = impl_->require_series(name, unit, false);
   write_rows(s.value.get(), H5T_NATIVE_DOUBLE, &value, s.rows, 1);
   write_rows(s.time.get(), H5T_NATIVE_DOUBLE, &time, s.rows, 1);
   write_rows(s.step.get(), H5T_NATIVE_INT64, &step, s.rows, 1);
@@ -539,7 +540,7 @@ void H5mdWriter::append_series(const std::string& name, const std::string& unit,
 void H5mdWriter::append_series(const std::string& name, const std::string& unit, std::int64_t step, double time,
                                const Eigen::Matrix3d& value) {
   impl_->check_open();
-  Series& s = impl_->require_series(name, unit, true);
+  Impl::Series& s = impl_->require_series(name, unit, true);
   double buf[9];
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) buf[3 * r + c] = value(r, c);
