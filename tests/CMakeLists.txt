@@ -7,6 +7,7 @@ function(creepkit_test_exe name dir label)
   endif()
   add_executable(${name} ${_src})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock creepkit_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})   # "support/…": shared test helpers
   target_compile_definitions(${name} PRIVATE
     CREEPKIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     CREEPKIT_BINARY_DIR="${PROJECT_BINARY_DIR}")

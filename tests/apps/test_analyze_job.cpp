@@ -7,6 +7,7 @@
 #include "creepkit/core/strain.hpp"
 #include "creepkit/io/h5md_writer.hpp"
 #include "creepkit/io/result_file.hpp"
+#include "support/files.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -22,17 +23,12 @@
 #include <sstream>
 
 namespace fs = std::filesystem;
+using creepkit::test::slurp;
 using namespace creepkit;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
 namespace {
-
-fs::path scratch() {
-  fs::path d = fs::temp_directory_path() / ("creepkit-test-analyze-" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
 
 // Jittered simple-cubic points (no two closer than ~0.6) in a triclinic cell of 7³ sites.
 struct Synthetic {
@@ -100,17 +96,10 @@ void write_trajectory(const Synthetic& x, const fs::path& path) {
   w.close();
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
 TEST(AnalyzeJob, RecoversHomogeneousAffineMapsExactly) {
-  const fs::path dir = scratch();
+  const fs::path dir = creepkit::test::scratch_dir("analyze");
   const Synthetic x = make_synthetic(4);
   write_trajectory(x, dir / "traj.h5");
   app::AnalyzeOptions o;
@@ -158,7 +147,7 @@ TEST(AnalyzeJob, RecoversHomogeneousAffineMapsExactly) {
 }
 
 TEST(AnalyzeJob, ReferencePairsGiveTheAccumulatedMap) {
-  const fs::path dir = scratch();
+  const fs::path dir = creepkit::test::scratch_dir("analyze");
   const Synthetic x = make_synthetic(3);
   write_trajectory(x, dir / "traj2.h5");
   app::AnalyzeOptions o;
@@ -179,7 +168,7 @@ TEST(AnalyzeJob, ReferencePairsGiveTheAccumulatedMap) {
 
 TEST(AnalyzeJob, FieldWithoutVarianceGivesNaNCorrelationAndAWarning) {
   // Two identical frames: every γ_i is exactly 0, so C_γ(r) is undefined. The analysis must still succeed.
-  const fs::path dir = scratch();
+  const fs::path dir = creepkit::test::scratch_dir("analyze");
   Synthetic x = make_synthetic(2);
   x.F[1] = x.F[0];
   write_trajectory(x, dir / "still.h5");
@@ -203,7 +192,7 @@ TEST(AnalyzeJob, FieldWithoutVarianceGivesNaNCorrelationAndAWarning) {
 }
 
 TEST(AnalyzeCommandLine, FailsWithOneLineNamingTheProblem) {
-  const fs::path dir = scratch();
+  const fs::path dir = creepkit::test::scratch_dir("analyze");
   const std::string bin = std::string(CREEPKIT_BINARY_DIR) + "/bin/creepkit-analyze";
   ASSERT_TRUE(fs::exists(bin)) << bin;
   const fs::path err = dir / "err.txt";
@@ -225,7 +214,7 @@ TEST(AnalyzeCommandLine, FailsWithOneLineNamingTheProblem) {
 }
 
 TEST(AnalyzeJob, FrameSelectionErrorNamesTheInputFile) {
-  const fs::path dir = scratch();
+  const fs::path dir = creepkit::test::scratch_dir("analyze");
   write_trajectory(make_synthetic(3), dir / "traj3.h5");  // frames at t = 0, 10, 20
   app::AnalyzeOptions o;
   o.input = dir / "traj3.h5";

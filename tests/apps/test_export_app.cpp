@@ -7,6 +7,7 @@
 #include "creepkit/io/h5md_writer.hpp"
 #include "creepkit/io/result_file.hpp"
 #include "creepkit/io/trajectory_reader.hpp"
+#include "support/files.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -25,6 +26,7 @@
 #include <sstream>
 
 namespace fs = std::filesystem;
+using creepkit::test::slurp;
 using namespace creepkit;
 using Eigen::Matrix3d;
 using Eigen::Quaterniond;
@@ -35,12 +37,6 @@ namespace {
 const std::string kExport = std::string(CREEPKIT_BINARY_DIR) + "/bin/creepkit-export";
 constexpr int kN = 40;
 constexpr int kFrames = 3;
-
-fs::path scratch() {
-  fs::path d = fs::temp_directory_path() / ("creepkit-test-export-" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
 
 // Frames in the simulation frame: symmetric h (as creepkit-creep keeps it), ids in reverse order.
 std::vector<core::Frame> make_frames() {
@@ -106,16 +102,9 @@ void write_analysis(const fs::path& path) {
   out.close();
 }
 
-int run(const std::string& args, const fs::path& err) {
+int run_export(const std::string& args, const fs::path& err) {
   const int rc = std::system((kExport + " " + args + " 2> " + err.string()).c_str());
   return WEXITSTATUS(rc);
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 // Sorted-by-id copy of a frame's unwrapped lattice coordinates and rotation matrices.
@@ -188,11 +177,11 @@ std::vector<std::map<std::string, std::string>> dump_atoms(const std::string& te
 
 TEST(ExportApp, LammpsDumpRoundTripsCellPositionsAndOrientations) {
   ASSERT_TRUE(fs::exists(kExport)) << kExport;
-  const fs::path dir = scratch();
+  const fs::path dir = creepkit::test::scratch_dir("export");
   const std::vector<core::Frame> frames = make_frames();
   write_trajectory(frames, dir / "traj.h5");
   const fs::path err = dir / "err.txt";
-  ASSERT_EQ(run((dir / "traj.h5").string() + " --format lammps-dump -o " + (dir / "out.dump").string() + " -q", err), 0)
+  ASSERT_EQ(run_export((dir / "traj.h5").string() + " --format lammps-dump -o " + (dir / "out.dump").string() + " -q", err), 0)
       << slurp(err);
   const std::string text = slurp(dir / "out.dump");
   EXPECT_EQ(text.rfind("ITEM: TIME\n", 0), 0u);
@@ -219,7 +208,7 @@ TEST(ExportApp, LammpsDumpRoundTripsCellPositionsAndOrientations) {
     expect_same_frame(a, b.cell.h(), by_id(b.id, b.unwrapped_lattice(), b.orientation));
   }
   // --frames selections.
-  ASSERT_EQ(run((dir / "traj.h5").string() + " --format lammps-dump -o " + (dir / "log.dump").string() +
+  ASSERT_EQ(run_export((dir / "traj.h5").string() + " --format lammps-dump -o " + (dir / "log.dump").string() +
                     " --frames log --no-time -q",
                 err),
             0);
@@ -227,17 +216,17 @@ TEST(ExportApp, LammpsDumpRoundTripsCellPositionsAndOrientations) {
   ASSERT_EQ(log->n_frames(), 2);  // the start frame and the log frame
   EXPECT_EQ(log->steps(), (std::vector<std::int64_t>{0, 1000}));
   EXPECT_EQ(slurp(dir / "log.dump").find("ITEM: TIME\n"), std::string::npos);
-  ASSERT_EQ(run((dir / "traj.h5").string() + " --format lammps-dump -o " + (dir / "k.dump").string() + " --frames 2,0 -q", err), 0);
+  ASSERT_EQ(run_export((dir / "traj.h5").string() + " --format lammps-dump -o " + (dir / "k.dump").string() + " --frames 2,0 -q", err), 0);
   EXPECT_EQ(io::open_trajectory(dir / "k.dump", io::TrajectoryFormat::kLammps)->steps(), (std::vector<std::int64_t>{2000, 0}));
 }
 
 TEST(ExportApp, ExtxyzRoundTripsAndCarriesPerGrainResults) {
-  const fs::path dir = scratch();
+  const fs::path dir = creepkit::test::scratch_dir("export");
   const std::vector<core::Frame> frames = make_frames();
   write_trajectory(frames, dir / "traj.h5");
   write_analysis(dir / "ana.h5");
   const fs::path err = dir / "err.txt";
-  ASSERT_EQ(run((dir / "traj.h5").string() + " --format extxyz -o " + (dir / "out.xyz").string() + " --analysis " +
+  ASSERT_EQ(run_export((dir / "traj.h5").string() + " --format extxyz -o " + (dir / "out.xyz").string() + " --analysis " +
                     (dir / "ana.h5").string() + " --interval 12.5:25 -q",
                 err),
             0)
@@ -297,7 +286,7 @@ TEST(ExportApp, ExtxyzRoundTripsAndCarriesPerGrainResults) {
     }
   }
   // The same per-grain columns in a LAMMPS dump, interval by index.
-  ASSERT_EQ(run((dir / "traj.h5").string() + " --format lammps-dump -o " + (dir / "r.dump").string() + " --analysis " +
+  ASSERT_EQ(run_export((dir / "traj.h5").string() + " --format lammps-dump -o " + (dir / "r.dump").string() + " --analysis " +
                     (dir / "ana.h5").string() + " --interval 0 -q",
                 err),
             0)
@@ -317,10 +306,10 @@ TEST(ExportApp, ExtxyzRoundTripsAndCarriesPerGrainResults) {
 }
 
 TEST(ExportApp, ShapeFileIsTheOctahedronWithUnitInsphereDiameter) {
-  const fs::path dir = scratch();
+  const fs::path dir = creepkit::test::scratch_dir("export");
   write_trajectory(make_frames(), dir / "traj.h5");
   const fs::path err = dir / "err.txt";
-  ASSERT_EQ(run((dir / "traj.h5").string() + " --format extxyz -o " + (dir / "shape.xyz").string() + " -q", err), 0)
+  ASSERT_EQ(run_export((dir / "traj.h5").string() + " --format extxyz -o " + (dir / "shape.xyz").string() + " -q", err), 0)
       << slurp(err);
   std::ifstream in(dir / "shape.octahedron.obj");
   ASSERT_TRUE(in.good());
@@ -355,26 +344,26 @@ TEST(ExportApp, ShapeFileIsTheOctahedronWithUnitInsphereDiameter) {
 }
 
 TEST(ExportCommandLine, FailsWithOneLineNamingTheProblem) {
-  const fs::path dir = scratch();
+  const fs::path dir = creepkit::test::scratch_dir("export");
   write_trajectory(make_frames(), dir / "traj.h5");
   write_analysis(dir / "ana.h5");
   const fs::path err = dir / "err.txt";
   const std::string traj = (dir / "traj.h5").string(), out = (dir / "bad.dump").string();
-  EXPECT_EQ(run("/nonexistent/traj.h5 --format extxyz -o " + out, err), 1);
+  EXPECT_EQ(run_export("/nonexistent/traj.h5 --format extxyz -o " + out, err), 1);
   std::string msg = slurp(err);
   EXPECT_THAT(msg, ::testing::HasSubstr("/nonexistent/traj.h5"));
   EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
-  EXPECT_EQ(run(traj + " --format pdb -o " + out, err), 2);
+  EXPECT_EQ(run_export(traj + " --format pdb -o " + out, err), 2);
   EXPECT_THAT(slurp(err), ::testing::HasSubstr("pdb"));
-  EXPECT_EQ(run(traj + " --format extxyz -o " + out + " --frames 7", err), 1);
+  EXPECT_EQ(run_export(traj + " --format extxyz -o " + out + " --frames 7", err), 1);
   EXPECT_THAT(slurp(err), ::testing::HasSubstr("frame 7 is outside [0, 3)"));
-  EXPECT_EQ(run(traj + " --format extxyz -o " + out + " --analysis " + (dir / "ana.h5").string() + " --interval 2", err), 1);
+  EXPECT_EQ(run_export(traj + " --format extxyz -o " + out + " --analysis " + (dir / "ana.h5").string() + " --interval 2", err), 1);
   msg = slurp(err);
   EXPECT_THAT(msg, ::testing::HasSubstr("ana.h5"));
   EXPECT_THAT(msg, ::testing::HasSubstr("outside [0, 2)"));
-  EXPECT_EQ(run(traj + " --format extxyz -o " + out + " --analysis " + (dir / "ana.h5").string() + " --interval 1:2", err), 1);
+  EXPECT_EQ(run_export(traj + " --format extxyz -o " + out + " --analysis " + (dir / "ana.h5").string() + " --interval 1:2", err), 1);
   EXPECT_THAT(slurp(err), ::testing::HasSubstr("no interval with t_a = 1"));
-  EXPECT_EQ(run(traj + " --format extxyz -o " + out + " --analysis " + (dir / "ana.h5").string(), err), 2);
+  EXPECT_EQ(run_export(traj + " --format extxyz -o " + out + " --analysis " + (dir / "ana.h5").string(), err), 2);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(std::system((kExport + " --help > " + err.string()).c_str()), 0);
   msg = slurp(err);

@@ -3,6 +3,7 @@
 // few standard errors, a and b to round-off, group runs by (P, σ_ext), and fail cleanly on bad input.
 #include "creepkit/core/frame.hpp"
 #include "creepkit/io/result_file.hpp"
+#include "support/files.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -20,18 +21,13 @@
 #include <sstream>
 
 namespace fs = std::filesystem;
+using creepkit::test::slurp;
 using namespace creepkit;
 using nlohmann::json;
 
 namespace {
 
 const std::string kFit = std::string(CREEPKIT_BINARY_DIR) + "/bin/creepkit-fit";
-
-fs::path scratch() {
-  fs::path d = fs::temp_directory_path() / ("creepkit-test-fit-" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
 
 struct Truth {
   double gamma0 = 2e-4, tau1 = 1500.0, gamma1 = 3e-5, tau2 = 800.0;  // Eq. 3 [t_0]
@@ -100,16 +96,9 @@ void write_analysis(const fs::path& path, const Truth& p, double pressure, doubl
   out.close();
 }
 
-int run(const std::string& args, const fs::path& err) {
+int run_fit(const std::string& args, const fs::path& err) {
   const int rc = std::system((kFit + " " + args + " 2> " + err.string()).c_str());
   return WEXITSTATUS(rc);
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 json read_json(const fs::path& p) {
@@ -127,11 +116,11 @@ void expect_within_se(const json& c, const char* key, double truth, double k_se 
 
 TEST(FitApp, RecoversCreepLawWithinStandardErrorsAndExactLinearS) {
   ASSERT_TRUE(fs::exists(kFit)) << kFit;
-  const fs::path dir = scratch();
+  const fs::path dir = creepkit::test::scratch_dir("fit");
   const Truth p;
   write_analysis(dir / "a.h5", p, 1e-4, 4e-7, 7);
   const fs::path err = dir / "err.txt";
-  ASSERT_EQ(run((dir / "a.h5").string() + " -o " + (dir / "fit.json").string() + " --csv " + (dir / "fit.csv").string() +
+  ASSERT_EQ(run_fit((dir / "a.h5").string() + " -o " + (dir / "fit.json").string() + " --csv " + (dir / "fit.csv").string() +
                     " --label demo -q",
                 err),
             0)
@@ -175,7 +164,7 @@ TEST(FitApp, RecoversCreepLawWithinStandardErrorsAndExactLinearS) {
   EXPECT_THAT(csv, ::testing::HasSubstr("\nrun,run0," + (dir / "a.h5").string() + ",1,"));
   EXPECT_THAT(csv, ::testing::HasSubstr("\ngroup,group0,"));
   // A larger --s-from-tau1 fits fewer points.
-  ASSERT_EQ(run((dir / "a.h5").string() + " -o " + (dir / "fit5.json").string() + " --s-from-tau1 5 -q", err), 0);
+  ASSERT_EQ(run_fit((dir / "a.h5").string() + " -o " + (dir / "fit5.json").string() + " --s-from-tau1 5 -q", err), 0);
   const json j5 = read_json(dir / "fit5.json");
   int n5 = 0;
   for (int k = 1; k <= 30; ++k) n5 += 1500.0 * 0.7 * k >= 5.0 * tau1;
@@ -183,7 +172,7 @@ TEST(FitApp, RecoversCreepLawWithinStandardErrorsAndExactLinearS) {
 }
 
 TEST(FitApp, GroupsSeedsBySigmaAndReportsTheirSpread) {
-  const fs::path dir = scratch();
+  const fs::path dir = creepkit::test::scratch_dir("fit");
   std::vector<std::string> files;
   const double taus[3] = {1400.0, 1500.0, 1600.0};
   for (int k = 0; k < 3; ++k) {
@@ -197,7 +186,7 @@ TEST(FitApp, GroupsSeedsBySigmaAndReportsTheirSpread) {
   other.gamma0 = 4e-4;  // twice the stress, twice the strain
   write_analysis(dir / "other.h5", other, 1e-4, 4e-7, 200);
   const fs::path err = dir / "err.txt";
-  ASSERT_EQ(run(files[0] + " " + files[1] + " " + (dir / "other.h5").string() + " " + files[2] + " -o " +
+  ASSERT_EQ(run_fit(files[0] + " " + files[1] + " " + (dir / "other.h5").string() + " " + files[2] + " -o " +
                     (dir / "g.json").string() + " --csv " + (dir / "g.csv").string() + " -q",
                 err),
             0)
@@ -234,11 +223,11 @@ TEST(FitApp, GroupsSeedsBySigmaAndReportsTheirSpread) {
 }
 
 TEST(FitCommandLine, FailsWithOneLineNamingTheProblem) {
-  const fs::path dir = scratch();
+  const fs::path dir = creepkit::test::scratch_dir("fit");
   const fs::path err = dir / "err.txt";
   const std::string out = (dir / "bad.json").string();
   // Missing file.
-  EXPECT_EQ(run("/nonexistent/a.h5 -o " + out, err), 1);
+  EXPECT_EQ(run_fit("/nonexistent/a.h5 -o " + out, err), 1);
   std::string msg = slurp(err);
   EXPECT_THAT(msg, ::testing::HasSubstr("/nonexistent/a.h5"));
   EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
@@ -247,7 +236,7 @@ TEST(FitCommandLine, FailsWithOneLineNamingTheProblem) {
   Options no_gamma;
   no_gamma.with_gamma = false;
   write_analysis(dir / "nogamma.h5", Truth{}, 1e-4, 1e-7, 1, no_gamma);
-  EXPECT_EQ(run((dir / "nogamma.h5").string() + " -o " + out, err), 1);
+  EXPECT_EQ(run_fit((dir / "nogamma.h5").string() + " -o " + out, err), 1);
   msg = slurp(err);
   EXPECT_THAT(msg, ::testing::HasSubstr("nogamma.h5"));
   EXPECT_THAT(msg, ::testing::HasSubstr("/macro/gamma"));
@@ -256,30 +245,30 @@ TEST(FitCommandLine, FailsWithOneLineNamingTheProblem) {
   Options no_params;
   no_params.with_params = false;
   write_analysis(dir / "noparams.h5", Truth{}, 1e-4, 1e-7, 1, no_params);
-  EXPECT_EQ(run((dir / "noparams.h5").string() + " -o " + out, err), 1);
+  EXPECT_EQ(run_fit((dir / "noparams.h5").string() + " -o " + out, err), 1);
   EXPECT_THAT(slurp(err), ::testing::HasSubstr("/parameters/trajectory"));
   // Too few log-spaced frames.
   Options few;
   few.n_log = 4;
   write_analysis(dir / "few.h5", Truth{}, 1e-4, 1e-7, 1, few);
-  EXPECT_EQ(run((dir / "few.h5").string() + " -o " + out, err), 1);
+  EXPECT_EQ(run_fit((dir / "few.h5").string() + " -o " + out, err), 1);
   msg = slurp(err);
   EXPECT_THAT(msg, ::testing::HasSubstr("4 log-spaced frames"));
   EXPECT_FALSE(fs::exists(out));
   // Too few uniform pairs after s-from-tau1 τ_1.
   write_analysis(dir / "ok.h5", Truth{}, 1e-4, 1e-7, 1);
-  EXPECT_EQ(run((dir / "ok.h5").string() + " -o " + out + " --s-from-tau1 100", err), 1);
+  EXPECT_EQ(run_fit((dir / "ok.h5").string() + " -o " + out + " --s-from-tau1 100", err), 1);
   EXPECT_THAT(slurp(err), ::testing::HasSubstr("need >= 2"));
   // Without /stats/S: the creep law only, with a warning.
   Options no_s;
   no_s.with_s = false;
   write_analysis(dir / "nos.h5", Truth{}, 1e-4, 1e-7, 1, no_s);
-  EXPECT_EQ(run((dir / "nos.h5").string() + " -o " + out, err), 0);
+  EXPECT_EQ(run_fit((dir / "nos.h5").string() + " -o " + out, err), 0);
   EXPECT_THAT(slurp(err), ::testing::HasSubstr("no /stats/S"));
   EXPECT_TRUE(read_json(out)["runs"][0]["s_vs_gamma"].is_null());
   // Usage errors exit 2; --help lists the options.
-  EXPECT_EQ(run("--no-such-option", err), 2);
-  EXPECT_EQ(run((dir / "ok.h5").string(), err), 2);  // -o missing
+  EXPECT_EQ(run_fit("--no-such-option", err), 2);
+  EXPECT_EQ(run_fit((dir / "ok.h5").string(), err), 2);  // -o missing
   EXPECT_EQ(std::system((kFit + " --help > " + err.string()).c_str()), 0);
   msg = slurp(err);
   for (const char* opt : {"--output", "--csv", "--s-from-tau1", "--label", "--allow-unconverged", "--quiet"})

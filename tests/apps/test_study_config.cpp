@@ -5,6 +5,7 @@
 #include "../../apps/study/study_config.hpp"
 
 #include "creepkit/io/h5md_writer.hpp"
+#include "support/files.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -24,20 +25,12 @@ using ::testing::HasSubstr;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("creepkit-test-study-" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
 fs::path write_file(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
   std::ofstream(p) << text;
   return p;
 }
 
-const std::string kPacking = std::string(CREEPKIT_TEST_DATA_DIR) + "/packings/oct_n64_p1e-3_s3.h5";
 
 std::string error_of(const fs::path& ini) {
   try {
@@ -49,14 +42,14 @@ std::string error_of(const fs::path& ini) {
 }
 
 std::string group_text(const std::string& extra) {
-  return "[study]\noutput = out/x\njobs = 3\n\n[g1]\npressure = 1e-3\npackings = " + kPacking +
+  return "[study]\noutput = out/x\njobs = 3\n\n[g1]\npressure = 1e-3\npackings = " + creepkit::test::kSmallPacking +
          "\nsigma_ext = 4e-5, 1e-5\npilot_duration = 1000\n" + extra;
 }
 
 }  // namespace
 
 TEST(StudyConfig, ReadsValuesDefaultsAndSortsSigmaExt) {
-  const fs::path d = scratch("values");
+  const fs::path d = creepkit::test::fresh_dir("study", "values");
   const fs::path ini = write_file(d / "sub" / "s.ini", group_text("frames_at = 2, 3 ; requested\ncontrol = yes\n"
                                                                   "creep_args = --skin 0.15   --D-g 1\n"));
   const study::StudyConfig c = study::parse_study_config(ini);
@@ -81,11 +74,11 @@ TEST(StudyConfig, ReadsValuesDefaultsAndSortsSigmaExt) {
   EXPECT_THAT(g.creep_args, ::testing::ElementsAre("--skin", "0.15", "--D-g", "1"));
   EXPECT_THAT(g.analyze_log_args, ::testing::ElementsAre("--no-tensors", "--correlation", "none"));
   ASSERT_EQ(g.packings.size(), 1u);
-  EXPECT_EQ(g.packings[0], fs::path(kPacking).lexically_normal());
+  EXPECT_EQ(g.packings[0], fs::path(creepkit::test::kSmallPacking).lexically_normal());
 }
 
 TEST(StudyConfig, SeedsJamOnlyGroupAndSensitivityParse) {
-  const fs::path d = scratch("seeds");
+  const fs::path d = creepkit::test::fresh_dir("study", "seeds");
   const fs::path ini = write_file(d / "s.ini",
                                   "[series_p1e-6]\nstage = pilot\nn = 512\npressure = 1e-6\nseeds = 1, 2\n"
                                   "pilot_sigma_ext = 1e-9\npilot_duration = 5e4\n"
@@ -108,7 +101,7 @@ TEST(StudyConfig, SeedsJamOnlyGroupAndSensitivityParse) {
 }
 
 TEST(StudyConfig, ErrorsNameTheFileSectionKeyAndAllowedRange) {
-  const fs::path d = scratch("errors");
+  const fs::path d = creepkit::test::fresh_dir("study", "errors");
   const fs::path a = write_file(d / "a.ini", group_text("durration = 5\n"));
   EXPECT_THAT(error_of(a), HasSubstr(a.string() + ": [g1] durration = 5: unknown key (allowed: stage,"));
   const fs::path b = write_file(d / "b.ini", group_text("duration = -1\n"));
@@ -119,7 +112,7 @@ TEST(StudyConfig, ErrorsNameTheFileSectionKeyAndAllowedRange) {
   EXPECT_THAT(error_of(e), HasSubstr(e.string() + ": [g] packings = : give packings = FILE,... and/or seeds = S,..."));
   const fs::path e2 = write_file(d / "e2.ini", group_text("seeds = 1\n"));
   EXPECT_THAT(error_of(e2), HasSubstr("[g1] n = 0: seeds need n >= 1 grains to jam"));
-  const fs::path f = write_file(d / "f.ini", "[g]\nsigma_ext = 1e-5\npackings = " + kPacking + "\n");
+  const fs::path f = write_file(d / "f.ini", "[g]\nsigma_ext = 1e-5\npackings = " + creepkit::test::kSmallPacking + "\n");
   EXPECT_THAT(error_of(f), HasSubstr(f.string() + ": [g] pressure = : missing"));
   const fs::path g = write_file(d / "g.ini", "[g]\npressure = 1e-3\npackings = nowhere.h5\n");
   EXPECT_THAT(error_of(g), HasSubstr("[g] packings = " + (d / "nowhere.h5").string() + ": no such file"));
@@ -130,12 +123,12 @@ TEST(StudyConfig, ErrorsNameTheFileSectionKeyAndAllowedRange) {
   const fs::path j = write_file(d / "j.ini", group_text("sensitivity = dc:2\n"));
   EXPECT_THAT(error_of(j), HasSubstr("[g1] sensitivity = dc:2: dc:F needs a factor F in (0, 1]"));
   EXPECT_THAT(error_of(d / "missing.ini"), HasSubstr((d / "missing.ini").string() + ": cannot open file"));
-  const fs::path k = write_file(d / "k.ini", "[g]\npressure = 1e-3\npackings = " + kPacking + "\nsigma_ext = 1e-5\n");
+  const fs::path k = write_file(d / "k.ini", "[g]\npressure = 1e-3\npackings = " + creepkit::test::kSmallPacking + "\nsigma_ext = 1e-5\n");
   EXPECT_THAT(error_of(k), HasSubstr("[g] pilot_duration = : missing"));
 }
 
 TEST(StudyTimes, EveryTauOneTimeIsConvertedAndAnalysisTimesBecomeFrames) {
-  const fs::path d = scratch("times");
+  const fs::path d = creepkit::test::fresh_dir("study", "times");
   const fs::path ini = write_file(d / "s.ini", group_text("duration = 10\nframes_at = 2, 3, 6, 10\n"
                                                           "analysis_t_a = 2\nobservables_every = 0.05\n"));
   const study::GroupConfig g = study::parse_study_config(ini).groups[0];
@@ -175,7 +168,7 @@ TEST(StudyTimes, DcIsLoweredInProportionOnlyWhenTauOneExceedsTheStepBudget) {
 }
 
 TEST(StudySkipRule, SkipsOnlyWithMatchingStampExistingOutputsNotOlderThanInputs) {
-  const fs::path d = scratch("skip");
+  const fs::path d = creepkit::test::fresh_dir("study", "skip");
   const fs::path in = write_file(d / "in.h5", "input"), out = write_file(d / "out.h5", "output");
   study::StepFiles f;
   f.inputs = {in};
@@ -199,10 +192,10 @@ TEST(StudySkipRule, SkipsOnlyWithMatchingStampExistingOutputsNotOlderThanInputs)
 }
 
 TEST(StudySkipRule, IncompleteTrajectoryWithCheckpointAndSameCommandIsResumed) {
-  const fs::path d = scratch("resume");
+  const fs::path d = creepkit::test::fresh_dir("study", "resume");
   const fs::path packing = d / "packing.h5", traj = d / "traj.h5", ckpt = d / "traj.h5.ckpt";
-  fs::copy_file(kPacking, packing);
-  fs::copy_file(kPacking, traj);  // a complete one-frame creepkit trajectory
+  fs::copy_file(creepkit::test::kSmallPacking, packing);
+  fs::copy_file(creepkit::test::kSmallPacking, traj);  // a complete one-frame creepkit trajectory
   study::StepFiles f;
   f.inputs = {packing};
   f.outputs = {traj};
@@ -233,7 +226,7 @@ TEST(StudySkipRule, IncompleteTrajectoryWithCheckpointAndSameCommandIsResumed) {
 }
 
 TEST(StudyConfig, PackingFilesAndSeedsTogether) {
-  const fs::path d = scratch("both");
+  const fs::path d = creepkit::test::fresh_dir("study", "both");
   const fs::path a = write_file(d / "a.ini", group_text("n = 64\nseeds = 7, 8\n"));
   const study::StudyConfig c = study::parse_study_config(a);
   ASSERT_EQ(c.groups.size(), 1u);

@@ -3,6 +3,8 @@
 // after SIGKILL and after SIGTERM.
 #include "creepkit/io/checkpoint.hpp"
 #include "creepkit/io/result_file.hpp"
+#include "support/files.hpp"
+#include "support/h5_values.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -24,22 +26,16 @@
 
 extern char** environ;
 namespace fs = std::filesystem;
+using creepkit::test::dataset;
 using namespace creepkit;
 
 namespace {
 
 const std::string kBin = std::string(CREEPKIT_BINARY_DIR) + "/bin/creepkit-creep";
-const std::string kPacking = std::string(CREEPKIT_TEST_DATA_DIR) + "/packings/oct_n64_p1e-3_s3.h5";
 constexpr double kP = 1e-3;
 
-fs::path scratch() {
-  fs::path d = fs::temp_directory_path() / ("creepkit-test-creep-" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d;
-}
-
 std::vector<std::string> base_args(const fs::path& out, double sigma_ext, double duration) {
-  return {kBin, kPacking, "-o", out.string(), "--sigma-ext", std::to_string(sigma_ext), "--duration",
+  return {kBin, creepkit::test::kSmallPacking, "-o", out.string(), "--sigma-ext", std::to_string(sigma_ext), "--duration",
           std::to_string(duration), "--frames-per-decade", "10", "--frames-every", "100", "--observables-every", "25",
           "-q"};
 }
@@ -60,7 +56,6 @@ int run(std::vector<std::string> args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-std::vector<double> dataset(const fs::path& f, const std::string& d) { return io::read_double_dataset(f, d).data; }
 
 void expect_same_state(const fs::path& a, const fs::path& b) {
   const io::Checkpoint x = io::read_checkpoint(a), y = io::read_checkpoint(b);
@@ -91,7 +86,7 @@ void interrupt(std::vector<std::string> args, const fs::path& ckpt, int sig) {
 }  // namespace
 
 TEST(CreepApp, ShortensAlongXFirstAndIsDriftFreeWithoutLoad) {
-  const fs::path d = scratch();
+  const fs::path d = creepkit::test::scratch_dir("creep");
   ASSERT_EQ(run(base_args(d / "load.h5", 1e-2 * kP, 400)), 0);
   ASSERT_EQ(run(base_args(d / "zero.h5", 0.0, 400)), 0);
   const auto exx = dataset(d / "load.h5", "/observables/eps_xx/value");
@@ -108,7 +103,7 @@ TEST(CreepApp, ShortensAlongXFirstAndIsDriftFreeWithoutLoad) {
 }
 
 TEST(CreepApp, AppliedEnthalpyIsNonIncreasingWithinTheStatedBound) {
-  const fs::path d = scratch();
+  const fs::path d = creepkit::test::scratch_dir("creep");
   ASSERT_EQ(run(base_args(d / "h.h5", 1e-2 * kP, 300)), 0);
   const auto H = dataset(d / "h.h5", "/creepkit/series/enthalpy_applied/value");
   const auto E = dataset(d / "h.h5", "/creepkit/series/eps_xx/value");
@@ -124,7 +119,7 @@ TEST(CreepApp, AppliedEnthalpyIsNonIncreasingWithinTheStatedBound) {
 }
 
 TEST(CreepApp, HalvingTheTimeStepChangesGammaByLessThanOnePercent) {
-  const fs::path d = scratch();
+  const fs::path d = creepkit::test::scratch_dir("creep");
   auto a = base_args(d / "dt1.h5", 1e-2 * kP, 300);
   auto b = base_args(d / "dt2.h5", 1e-2 * kP, 300);
   a.insert(a.end(), {"--dt", "0.5"});
@@ -139,7 +134,7 @@ TEST(CreepApp, HalvingTheTimeStepChangesGammaByLessThanOnePercent) {
 }
 
 TEST(CreepApp, IdenticalOnOneTwoAndFourThreads) {
-  const fs::path d = scratch();
+  const fs::path d = creepkit::test::scratch_dir("creep");
   for (const char* t : {"1", "2", "4"}) {
     fs::path out = d / "t";
     out += t;
@@ -154,7 +149,7 @@ TEST(CreepApp, IdenticalOnOneTwoAndFourThreads) {
 }
 
 TEST(CreepApp, ResumeAfterSigkillAndSigtermIsBitIdentical) {
-  const fs::path d = scratch();
+  const fs::path d = creepkit::test::scratch_dir("creep");
   ASSERT_EQ(run(base_args(d / "ref.h5", 1e-2 * kP, 300)), 0);
   for (int sig : {SIGKILL, SIGTERM}) {
     const fs::path out = d / ("run" + std::to_string(sig) + ".h5");
@@ -172,7 +167,7 @@ TEST(CreepApp, ResumeAfterSigkillAndSigtermIsBitIdentical) {
 }
 
 TEST(CreepApp, ResumeRefusesChangedOptions) {
-  const fs::path d = scratch();
+  const fs::path d = creepkit::test::scratch_dir("creep");
   auto args = base_args(d / "o.h5", 1e-2 * kP, 60);
   ASSERT_EQ(run(args), 0);
   auto changed = base_args(d / "o.h5", 2e-2 * kP, 60);
@@ -190,7 +185,7 @@ TEST(CreepApp, ResumeRefusesChangedOptions) {
 // The last frame (t = 100) and a dense-series entry (t = 100) share a step: resuming from the checkpoint
 // taken there must not append that entry a second time (truncate_to_frames keeps it).
 TEST(CreepApp, ResumeDoesNotDuplicateTheSeriesEntryAtTheLastFrame) {
-  const fs::path d = scratch();
+  const fs::path d = creepkit::test::scratch_dir("creep");
   auto args = base_args(d / "dup.h5", 1e-2 * kP, 100);
   ASSERT_EQ(run(args), 0);
   const auto before = io::read_int_dataset(d / "dup.h5", "/creepkit/series/gamma/step").data;
@@ -206,7 +201,7 @@ TEST(CreepApp, ResumeDoesNotDuplicateTheSeriesEntryAtTheLastFrame) {
 // --integrator: the default (heun) is recorded in the checkpointed options so --resume compares it, and an
 // unknown name is refused before anything is written.
 TEST(CreepApp, RecordsTheIntegratorAndRefusesAnUnknownOne) {
-  const fs::path d = scratch();
+  const fs::path d = creepkit::test::scratch_dir("creep");
   ASSERT_EQ(run(base_args(d / "i.h5", 1e-2 * kP, 30)), 0);
   const io::Checkpoint ck = io::read_checkpoint(d / "i.h5.ckpt");
   ASSERT_TRUE(ck.options.contains("integrator"));

@@ -5,6 +5,8 @@
 // invocation runs no step and rewrites no output; after one analysis output is deleted only that analysis
 // and the fit that reads it run again.
 #include "creepkit/io/result_file.hpp"
+#include "support/files.hpp"
+#include "support/h5_values.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -24,13 +26,13 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using creepkit::test::dataset;
 using nlohmann::json;
 using namespace creepkit;
 
 namespace {
 
 const fs::path kBinDir = fs::path(CREEPKIT_BINARY_DIR) / "bin";
-const std::string kPacking = std::string(CREEPKIT_TEST_DATA_DIR) + "/packings/oct_n64_p1e-3_s3.h5";
 const std::string kLow = "sigma1e-05_oct_n64_p1e-3_s3", kHigh = "sigma4e-05_oct_n64_p1e-3_s3",
                   kControl = "control_oct_n64_p1e-3_s3";
 
@@ -93,8 +95,9 @@ double value(const std::map<std::string, std::string>& row, const std::string& c
   return std::stod(row.at(col));
 }
 
-std::vector<double> dataset(const fs::path& f, const std::string& d) { return io::read_double_dataset(f, d).data; }
+}  // namespace
 
+// Outside the anonymous namespace: the TEST_F classes derive from it (GCC -Wsubobject-linkage in unity builds).
 class StudyEndToEnd : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -107,7 +110,7 @@ class StudyEndToEnd : public ::testing::Test {
                            "[tiny]\n"
                            "shape = octahedron\n"
                            "pressure = 1e-3\n"
-                           "packings = " << kPacking << "\n"
+                           "packings = " << creepkit::test::kSmallPacking << "\n"
                            "sigma_ext = 4e-5, 1e-5\n"
                            "control = yes\n"
                            "D_c = 0.1\n"
@@ -126,8 +129,6 @@ class StudyEndToEnd : public ::testing::Test {
   static inline fs::path dir_, ini_, out_;
   static inline Invocation first_;
 };
-
-}  // namespace
 
 TEST_F(StudyEndToEnd, FirstRunSucceedsAndWritesEveryOutput) {
   ASSERT_EQ(first_.code, 0) << first_.output;
@@ -237,7 +238,7 @@ TEST_F(StudyEndToEnd, SecondRunSkipsEverythingAndDeletingOneAnalysisRerunsOnlyIt
   ASSERT_EQ(dry.code, 0) << dry.output;
   EXPECT_EQ(lines_starting(dry.output, "[skip] ").size(), 3u + 3u * 4u + 1u) << dry.output;
   EXPECT_TRUE(lines_starting(dry.output, "[run] ").empty()) << dry.output;
-  EXPECT_THAT(dry.output, ::testing::HasSubstr("creepkit-creep " + kPacking));
+  EXPECT_THAT(dry.output, ::testing::HasSubstr("creepkit-creep " + creepkit::test::kSmallPacking));
 
   fs::remove(out_ / "tiny" / kLow / "uniform.h5");
   const Invocation third = run_study(ini_, out_);
@@ -259,7 +260,7 @@ TEST(StudyApp, FailingStepStopsTheStudyWithOneLineNamingTheRunAndItsLog) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   // creepkit-creep rejects this skin (a bad extra argument): the pilot fails.
-  std::ofstream(dir / "bad.ini") << "[bad]\npressure = 1e-3\npackings = " << kPacking
+  std::ofstream(dir / "bad.ini") << "[bad]\npressure = 1e-3\npackings = " << creepkit::test::kSmallPacking
                                  << "\nsigma_ext = 1e-5\npilot_duration = 10\ncreep_args = --no-such-option\n";
   const Invocation r = run_study(dir / "bad.ini", dir / "out");
   EXPECT_EQ(r.code, 1) << r.output;
@@ -344,7 +345,7 @@ TEST(StudyApp, DryRunStartsWithTheFirstPackingCompleteThenTheOthersSmallestSigma
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string second = std::string(CREEPKIT_TEST_DATA_DIR) + "/packings/oct_n64_p1e-4_s4.h5";
-  std::ofstream(dir / "order.ini") << "[g]\npressure = 1e-3\npackings = " << kPacking << ", " << second
+  std::ofstream(dir / "order.ini") << "[g]\npressure = 1e-3\npackings = " << creepkit::test::kSmallPacking << ", " << second
                                    << "\nsigma_ext = 4e-5, 1e-5\ncontrol = yes\ntau1 = 100\nduration = 2\n"
                                       "dt_check = yes\nsensitivity = dc:0.5\n";
   const Invocation r = run_study(dir / "order.ini", dir / "out", "--dry-run");

@@ -1,6 +1,7 @@
 // Tests of creepkit::core::Cell against independent answers (physics.md §1.4, §3.2, §5.1, §6.1).
 #include "creepkit/core/cell.hpp"
 #include "creepkit/core/strain.hpp"
+#include "support/random_rotation.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -18,19 +19,12 @@ using ::testing::HasSubstr;
 
 namespace {
 
-Matrix3d random_rotation(std::mt19937_64& rng) {
-  std::normal_distribution<double> n;
-  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
-  q.normalize();
-  return q.toRotationMatrix();
-}
-
 // Random SPD metric with prescribed condition number of h (eigenvalues of h in [1, cond]) and scale L.
 Matrix3d random_metric(std::mt19937_64& rng, double cond, double L, double* volume = nullptr) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Vector3d lam(1.0, std::pow(cond, u(rng)), cond);
   if (volume) *volume = L * L * L * lam.prod();
-  const Matrix3d U = random_rotation(rng);
+  const Matrix3d U = creepkit::test::random_rotation(rng);
   Matrix3d h = L * U * lam.asDiagonal() * U.transpose();
   return h.transpose() * h;
 }
@@ -42,7 +36,7 @@ Matrix3d tilted_h(std::mt19937_64& rng, double tilt) {
   h << 5.0, tilt * 5.0 * u(rng), tilt * 5.0 * u(rng),  //
       0.3 * u(rng), 4.0, tilt * 4.0 * u(rng),         //
       0.3 * u(rng), 0.3 * u(rng), 6.0;
-  return random_rotation(rng) * h;
+  return creepkit::test::random_rotation(rng) * h;
 }
 
 double rel_err(const Matrix3d& a, const Matrix3d& b) { return (a - b).norm() / b.norm(); }
@@ -332,7 +326,7 @@ TEST(CellStrain, IndependentOfGaugeAndZeroForRigidRotation) {
   EXPECT_LT((a.E - b.E).norm(), 1e-14);
   EXPECT_LT((a.E - c.E).norm(), 1e-14);
   EXPECT_LT((a.E - creepkit::core::green_lagrange(F)).norm(), 1e-14);
-  const Cell rot = Cell::from_h(random_rotation(rng) * ref.h());
+  const Cell rot = Cell::from_h(creepkit::test::random_rotation(rng) * ref.h());
   EXPECT_LT(creepkit::core::cell_strain(rot, ref).E.norm(), 1e-14);
   EXPECT_LT(creepkit::core::cell_strain(rot, ref).gamma, 1e-14);
 }

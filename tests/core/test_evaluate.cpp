@@ -3,6 +3,7 @@
 #include "creepkit/core/contact/evaluate.hpp"
 #include "creepkit/core/orientation.hpp"
 #include "creepkit/core/random_packing.hpp"
+#include "support/models.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -22,11 +23,6 @@ using ::testing::HasSubstr;
 
 namespace {
 
-const ContactModel& octahedra() {
-  static const ContactModel m = ContactModel::octahedra();
-  return m;
-}
-
 // A small dense packing (N = 64, φ = 0.55, relaxed; generated once), optionally in a general
 // non-symmetric cell h = F0 h_cubic at fixed s, q.
 State small_packing(bool general_cell) {
@@ -36,7 +32,7 @@ State small_packing(bool general_cell) {
     p.packing_fraction = 0.55;
     p.seed = 5;
     p.relaxation_steps = 100;
-    return make_random_packing(p, octahedra());
+    return make_random_packing(p, creepkit::test::octahedra());
   }();
   State st = base;
   if (general_cell) {
@@ -49,7 +45,7 @@ State small_packing(bool general_cell) {
   return st;
 }
 
-double energy_of(const State& st) { return evaluate_configuration(st, octahedra()).energy; }
+double energy_of(const State& st) { return evaluate_configuration(st, creepkit::test::octahedra()).energy; }
 
 // Energy with the cell replaced (s and q fixed).
 double energy_with_cell(const State& st, const Cell& c) {
@@ -123,7 +119,7 @@ std::vector<std::size_t> grains_with_contacts(const Evaluation& ev, std::size_t 
 
 TEST(EvaluateConfiguration, PackingIsDenseWithContactsOfSeveralTypes) {
   const State st = small_packing(false);
-  const Evaluation ev = evaluate_configuration(st, octahedra());
+  const Evaluation ev = evaluate_configuration(st, creepkit::test::octahedra());
   ASSERT_TRUE(ev.ok());
   EXPECT_GT(ev.contacts_per_grain(), 4.0);
   EXPECT_GT(ev.energy, 0.0);
@@ -146,7 +142,7 @@ TEST(EvaluateConfiguration, PackingIsDenseWithContactsOfSeveralTypes) {
       EXPECT_TRUE(p.i < c.i || (p.i == c.i && p.j < c.j));
     }
     EXPECT_GT(c.volume, 0.0);
-    EXPECT_NEAR(c.energy, c.volume * c.volume / (2.0 * octahedra().law.normalising_volume), 1e-15);
+    EXPECT_NEAR(c.energy, c.volume * c.volume / (2.0 * creepkit::test::octahedra().law.normalising_volume), 1e-15);
     vmax = std::max(vmax, c.volume);
   }
   EXPECT_EQ(vmax, ev.max_overlap_volume);
@@ -154,7 +150,7 @@ TEST(EvaluateConfiguration, PackingIsDenseWithContactsOfSeveralTypes) {
 
 TEST(EvaluateConfiguration, LatticeForceIsMinusEnergyGradientInLatticeCoordinates) {
   const State st = small_packing(true);
-  const Evaluation ev = evaluate_configuration(st, octahedra());
+  const Evaluation ev = evaluate_configuration(st, creepkit::test::octahedra());
   const double fscale = max_norm(ev.force);
   ASSERT_GT(fscale, 0.0);
   const double eps = 1e-7;  // in lattice units (L ≈ 4.7 d_p)
@@ -174,7 +170,7 @@ TEST(EvaluateConfiguration, LatticeForceIsMinusEnergyGradientInLatticeCoordinate
 
 TEST(EvaluateConfiguration, MomentIsMinusEnergyGradientInRotationVector) {
   const State st = small_packing(false);
-  const Evaluation ev = evaluate_configuration(st, octahedra());
+  const Evaluation ev = evaluate_configuration(st, creepkit::test::octahedra());
   const double mscale = max_norm(ev.moment);
   ASSERT_GT(mscale, 0.0);
   const double eps = 1e-6;  // [rad]
@@ -192,7 +188,7 @@ TEST(EvaluateConfiguration, MomentIsMinusEnergyGradientInRotationVector) {
 TEST(EvaluateConfiguration, VirialIsMinusEnergyDerivativeUnderAffineStrainOfGeneralCell) {
   const State st = small_packing(true);  // non-symmetric h
   ASSERT_FALSE(st.cell.is_symmetric_gauge(1e-6));
-  const Evaluation ev = evaluate_configuration(st, octahedra());
+  const Evaluation ev = evaluate_configuration(st, creepkit::test::octahedra());
   const double omega = st.cell.volume();
   const double scale = omega * ev.sigma_c.cwiseAbs().maxCoeff();
   ASSERT_GT(scale, 0.0);
@@ -217,7 +213,7 @@ TEST(EvaluateConfiguration, VirialIsMinusEnergyDerivativeUnderAffineStrainOfGene
 TEST(EvaluateConfiguration, LatticeStressIsMinusTwiceMetricGradientWithNetMomentTerm) {
   State st = small_packing(true);
   st.cell = st.cell.symmetric_gauge();  // h = sqrtm(g): U depends on g (and on the gauge only via spin)
-  const Evaluation ev = evaluate_configuration(st, octahedra());
+  const Evaluation ev = evaluate_configuration(st, creepkit::test::octahedra());
   const double omega = st.cell.volume();
   const Matrix3d g = st.cell.metric();
   const Matrix3d hi = st.cell.h_inv();
@@ -252,7 +248,7 @@ TEST(EvaluateConfiguration, LatticeStressIsMinusTwiceMetricGradientWithNetMoment
 
 TEST(EvaluateConfiguration, AntisymmetricVirialEqualsNetMomentAndPairsConserveAngularMomentum) {
   const State st = small_packing(true);
-  const Evaluation ev = evaluate_configuration(st, octahedra());
+  const Evaluation ev = evaluate_configuration(st, creepkit::test::octahedra());
   const double omega = st.cell.volume();
   const Matrix3d A = 0.5 * (ev.sigma_c - ev.sigma_c.transpose());
   const Vector3d a = -ev.net_moment / (2.0 * omega);
@@ -273,7 +269,7 @@ TEST(EvaluateConfiguration, AntisymmetricVirialEqualsNetMomentAndPairsConserveAn
 
 TEST(EvaluateConfiguration, NewtonsThirdLawHoldsToRoundOff) {
   const State st = small_packing(true);
-  const Evaluation ev = evaluate_configuration(st, octahedra());
+  const Evaluation ev = evaluate_configuration(st, creepkit::test::octahedra());
   double sum_abs = 0.0;
   for (const auto& f : ev.force) sum_abs += f.norm();
   ASSERT_GT(sum_abs, 0.0);
@@ -286,13 +282,13 @@ TEST(EvaluateConfiguration, NewtonsThirdLawHoldsToRoundOff) {
 
 TEST(EvaluateConfiguration, NeighborListForcesEqualAllPairsBitwise) {
   const State st0 = small_packing(true);
-  const BruteForce b0 = brute_force(st0, octahedra());
+  const BruteForce b0 = brute_force(st0, creepkit::test::octahedra());
   for (double skin : {0.0, 0.1, 0.3}) {
-    NeighborList nl(octahedra().interaction_range(), skin);
+    NeighborList nl(creepkit::test::octahedra().interaction_range(), skin);
     nl.build(st0.cell, st0.s);
     EvaluationOptions opt;
     opt.check_neighbor_list = skin > 0.0;
-    const Evaluation ev = evaluate_configuration(st0, octahedra(), nl, opt);
+    const Evaluation ev = evaluate_configuration(st0, creepkit::test::octahedra(), nl, opt);
     ASSERT_EQ(ev.n_contacts, b0.contacts);
     for (std::size_t i = 0; i < st0.size(); ++i) {
       for (int k = 0; k < 3; ++k) {
@@ -304,7 +300,7 @@ TEST(EvaluateConfiguration, NeighborListForcesEqualAllPairsBitwise) {
     EXPECT_LT((ev.sigma_c * st0.cell.volume() - b0.virial).norm(), 1e-13 * b0.virial.norm());
   }
   // After moving grains within the allowed drift (no rebuild), the old list still gives the exact answer.
-  NeighborList nl(octahedra().interaction_range(), 0.3);
+  NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.3);
   nl.build(st0.cell, st0.s);
   State st = st0;
   std::mt19937_64 rng(3);
@@ -316,8 +312,8 @@ TEST(EvaluateConfiguration, NeighborListForcesEqualAllPairsBitwise) {
     st.q[i] = apply_rotation_increment(st.q[i], Vector3d(gauss(rng), gauss(rng), gauss(rng)));
   }
   ASSERT_FALSE(nl.needs_rebuild(st.cell, st.s));
-  const Evaluation ev = evaluate_configuration(st, octahedra(), nl);
-  const BruteForce b = brute_force(st, octahedra());
+  const Evaluation ev = evaluate_configuration(st, creepkit::test::octahedra(), nl);
+  const BruteForce b = brute_force(st, creepkit::test::octahedra());
   ASSERT_EQ(ev.n_contacts, b.contacts);
   for (std::size_t i = 0; i < st.size(); ++i) {
     EXPECT_TRUE(ev.force[i] == b.force[i]) << "grain " << i;
@@ -332,14 +328,14 @@ TEST(EvaluateConfiguration, ResultsBitwiseIndependentOfThreadCount) {
   p.packing_fraction = 0.4;
   p.seed = 21;
   p.relaxation_steps = 0;
-  const State st = make_random_packing(p, octahedra());
-  NeighborList nl(octahedra().interaction_range(), 0.3);
+  const State st = make_random_packing(p, creepkit::test::octahedra());
+  NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.3);
   nl.build(st.cell, st.s);
   const int saved = omp_get_max_threads();
   std::vector<Evaluation> ev;
   for (int t : {1, 2, 4}) {
     omp_set_num_threads(t);
-    ev.push_back(evaluate_configuration(st, octahedra(), nl));
+    ev.push_back(evaluate_configuration(st, creepkit::test::octahedra(), nl));
   }
   omp_set_num_threads(saved);
   ASSERT_GT(ev[0].n_contacts, 1000);
@@ -382,22 +378,22 @@ TEST(EvaluateConfiguration, NonFiniteResultsAreFlaggedPerGrainNotThrown) {
 
 TEST(EvaluateConfiguration, RejectsStaleOrMismatchedNeighborList) {
   State st = small_packing(false);
-  NeighborList nl(octahedra().interaction_range(), 0.2);
+  NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.2);
   nl.build(st.cell, st.s);
   st.s[0] = Cell::wrap(st.s[0] + st.cell.h_inv() * Vector3d(0.15, 0.0, 0.0));  // > skin/2
   try {
-    (void)evaluate_configuration(st, octahedra(), nl);
+    (void)evaluate_configuration(st, creepkit::test::octahedra(), nl);
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("stale"));
   }
   NeighborList short_range(1.0, 0.2);
   short_range.build(st.cell, st.s);
-  EXPECT_THROW((void)evaluate_configuration(st, octahedra(), short_range), std::invalid_argument);
+  EXPECT_THROW((void)evaluate_configuration(st, creepkit::test::octahedra(), short_range), std::invalid_argument);
   State fewer = st;
   fewer.s.pop_back();
   fewer.s_unwrapped.pop_back();
   fewer.q.pop_back();
   nl.build(st.cell, st.s);
-  EXPECT_THROW((void)evaluate_configuration(fewer, octahedra(), nl), std::invalid_argument);
+  EXPECT_THROW((void)evaluate_configuration(fewer, creepkit::test::octahedra(), nl), std::invalid_argument);
 }

@@ -4,6 +4,7 @@
 #include "creepkit/core/contact/evaluate.hpp"
 #include "creepkit/core/neighbor_list.hpp"
 #include "creepkit/core/random_packing.hpp"
+#include "support/models.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -13,11 +14,6 @@
 using namespace creepkit::core;
 
 namespace {
-
-const ContactModel& octahedra() {
-  static const ContactModel m = ContactModel::octahedra();
-  return m;
-}
 
 // Octahedra as species 0 plus a cube species nobody uses: the evaluation takes the GrainGeometry path, whose
 // octahedron pairs still dispatch to the octahedron kernel.
@@ -36,7 +32,7 @@ const State& packing() {
     p.packing_fraction = 0.45;
     p.seed = 77;
     p.relaxation_steps = 0;
-    return make_random_packing(p, octahedra());
+    return make_random_packing(p, creepkit::test::octahedra());
   }();
   return st;
 }
@@ -64,9 +60,9 @@ void expect_bitwise_equal(const Evaluation& a, const Evaluation& b) {
 
 TEST(EvaluateOctahedra, CompactPathEqualsGrainGeometryPathBitwise) {
   const State& st = packing();
-  NeighborList nl(octahedra().interaction_range(), 0.3);
+  NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.3);
   nl.build(st.cell, st.s);
-  const Evaluation compact = evaluate_configuration(st, octahedra(), nl);
+  const Evaluation compact = evaluate_configuration(st, creepkit::test::octahedra(), nl);
   const Evaluation general = evaluate_configuration(st, octahedra_with_unused_cube(), nl);
   ASSERT_GT(compact.n_contacts, 500);
   EXPECT_TRUE(compact.ok());
@@ -75,7 +71,7 @@ TEST(EvaluateOctahedra, CompactPathEqualsGrainGeometryPathBitwise) {
 
 TEST(EvaluateOctahedra, CompactPathIsBitwiseIndependentOfThreadCount) {
   const State& st = packing();
-  NeighborList nl(octahedra().interaction_range(), 0.3);
+  NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.3);
   nl.build(st.cell, st.s);
   const int saved = omp_get_max_threads();
   std::vector<Evaluation> ev;
@@ -83,7 +79,7 @@ TEST(EvaluateOctahedra, CompactPathIsBitwiseIndependentOfThreadCount) {
   for (int t : {1, 2}) {
     omp_set_num_threads(t);
     Evaluation e;
-    evaluate_configuration(st, octahedra(), nl, e, ws);
+    evaluate_configuration(st, creepkit::test::octahedra(), nl, e, ws);
     ev.push_back(std::move(e));
   }
   omp_set_num_threads(saved);

@@ -1,6 +1,7 @@
 // Verlet neighbour list with the deforming-cell rebuild criterion, against O(N²) brute force over
 // explicit lattice images, before and after deformation and rebuilds (physics.md §1.4, §2.3).
 #include "creepkit/core/neighbor_list.hpp"
+#include "support/random_rotation.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -23,13 +24,6 @@ using ::testing::HasSubstr;
 namespace {
 
 using PairSet = std::set<std::pair<std::int64_t, std::int64_t>>;
-
-Matrix3d random_rotation(std::mt19937_64& rng) {
-  std::normal_distribution<double> g;
-  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
-  q.normalize();
-  return q.toRotationMatrix();
-}
 
 // Pairs closer than r by the shortest image over explicit shifts n in {-2..2}^3 (no rounding; enough for
 // the test cells, whose tilts stay near or below one edge of a cell of width ≥ 3 r).
@@ -102,7 +96,7 @@ Matrix3d tilted_h(std::mt19937_64& rng, double L, double tilt) {
   h << L, tilt * L * u(rng), tilt * L * u(rng),  //
       0.0, 1.05 * L, tilt * L * u(rng),          //
       0.0, 0.0, 0.95 * L;
-  return random_rotation(rng) * h;
+  return creepkit::test::random_rotation(rng) * h;
 }
 
 }  // namespace

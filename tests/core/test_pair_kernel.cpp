@@ -5,6 +5,7 @@
 #include "creepkit/core/orientation.hpp"
 #include "creepkit/core/shapes/convex_polyhedron.hpp"
 #include "test_pair_kernel_reference.hpp"
+#include "support/constants.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -22,9 +23,8 @@ using Eigen::Vector3d;
 namespace {
 
 const double kS2 = std::sqrt(2.0);
-const double kS3 = std::sqrt(3.0);
-const double kR = kS3 / 2.0;            // octahedron circumradius, d_p = 1
-const double kFaceArea = 3.0 * kS3 / 8.0;
+const double kR = creepkit::test::kSqrt3 / 2.0;            // octahedron circumradius, d_p = 1
+const double kFaceArea = 3.0 * creepkit::test::kSqrt3 / 8.0;
 
 PairResult pair(const ConvexPolyhedron& si, const Quaterniond& qi, const ConvexPolyhedron& sj,
                 const Quaterniond& qj, const Vector3d& d) {
@@ -143,7 +143,7 @@ TEST(PairKernelAnalytic, TetrahedronVertexFaceVolumeIsRootThreeOverEightDeltaCub
   for (double delta : {1e-3, 1e-2, 0.1}) {
     const Vector3d d = (1.5 + 0.5 - delta) * vdir;
     const PairResult r = pair(t, Quaterniond::Identity(), t, qj, d);
-    EXPECT_NEAR(r.volume / (kS3 / 8.0 * delta * delta * delta), 1.0, 1e-10) << delta;
+    EXPECT_NEAR(r.volume / (creepkit::test::kSqrt3 / 8.0 * delta * delta * delta), 1.0, 1e-10) << delta;
     EXPECT_EQ(r.type, ContactType::vertex_face);
   }
 }

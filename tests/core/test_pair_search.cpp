@@ -1,5 +1,6 @@
 // Cell-list pair search against an O(N²) brute force over explicit lattice images (physics.md §1.4).
 #include "creepkit/core/pair_search.hpp"
+#include "support/random_rotation.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -22,13 +23,6 @@ using Eigen::Vector3d;
 using ::testing::HasSubstr;
 
 namespace {
-
-Matrix3d random_rotation(std::mt19937_64& rng) {
-  std::normal_distribution<double> g;
-  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
-  q.normalize();
-  return q.toRotationMatrix();
-}
 
 // Brute force: every pair i<j, shortest image among all shifts n in {-2..2}^3 (no rounding; enough for
 // the test cells, whose tilts stay below half an edge).
@@ -75,7 +69,7 @@ Matrix3d tilted_cell(std::mt19937_64& rng, double L, double tilt) {
   h << L, tilt * L * u(rng), tilt * L * u(rng),  //
       0.0, 0.9 * L, tilt * L * u(rng),           //
       0.0, 0.0, 1.1 * L;
-  return random_rotation(rng) * h;
+  return creepkit::test::random_rotation(rng) * h;
 }
 
 std::vector<Vector3d> random_coords(std::mt19937_64& rng, int n, double spread) {

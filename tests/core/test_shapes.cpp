@@ -1,6 +1,7 @@
 // Tests of the convex-polyhedron shapes and presets against the exact facts of physics.md §1.1.
 #include "creepkit/core/shapes/convex_polyhedron.hpp"
 #include "creepkit/core/shapes/grain_geometry.hpp"
+#include "support/constants.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -18,7 +19,6 @@ using ::testing::HasSubstr;
 
 namespace {
 
-const double kS3 = std::sqrt(3.0);
 
 std::string error_of(const std::vector<Vector3d>& v, const std::vector<std::vector<int>>& f) {
   try {
@@ -33,11 +33,11 @@ std::string error_of(const std::vector<Vector3d>& v, const std::vector<std::vect
 
 TEST(OctahedronPreset, HasThePhysicsSpecSizes) {
   const ConvexPolyhedron o = creepkit::core::make_octahedron();
-  EXPECT_NEAR(o.circumradius(), kS3 / 2.0, 1e-15);
+  EXPECT_NEAR(o.circumradius(), creepkit::test::kSqrt3 / 2.0, 1e-15);
   EXPECT_NEAR(o.inradius(), 0.5, 1e-15);
-  EXPECT_NEAR(o.volume(), kS3 / 2.0, 1e-15);
-  EXPECT_NEAR(o.surface_area(), 3.0 * kS3, 1e-14);
-  for (double a : o.face_areas()) EXPECT_NEAR(a, 3.0 * kS3 / 8.0, 1e-15);
+  EXPECT_NEAR(o.volume(), creepkit::test::kSqrt3 / 2.0, 1e-15);
+  EXPECT_NEAR(o.surface_area(), 3.0 * creepkit::test::kSqrt3, 1e-14);
+  for (double a : o.face_areas()) EXPECT_NEAR(a, 3.0 * creepkit::test::kSqrt3 / 8.0, 1e-15);
   EXPECT_EQ(o.n_vertices(), 6);
   EXPECT_EQ(o.n_faces(), 8);
   EXPECT_EQ(o.edges().size(), 12u);
@@ -53,7 +53,7 @@ TEST(OctahedronPreset, HasThePhysicsSpecSizes) {
 
 TEST(OctahedronPreset, FollowsTheVertexAndFaceOrderingOfSection11) {
   const ConvexPolyhedron o = creepkit::core::make_octahedron(2.0);
-  const double R = kS3;  // d_p = 2
+  const double R = creepkit::test::kSqrt3;  // d_p = 2
   const Vector3d expect[6] = {{R, 0, 0}, {-R, 0, 0}, {0, R, 0}, {0, -R, 0}, {0, 0, R}, {0, 0, -R}};
   for (int k = 0; k < 6; ++k) EXPECT_LT((o.vertices()[static_cast<std::size_t>(k)] - expect[k]).norm(), 1e-15);
   std::set<std::array<int, 3>> seen;
@@ -65,7 +65,7 @@ TEST(OctahedronPreset, FollowsTheVertexAndFaceOrderingOfSection11) {
     const Vector3d& c = o.vertices()[static_cast<std::size_t>(face[2])];
     const Vector3d sigma = (a + b + c) / R;  // the sign triple
     const Vector3d n = o.face_normals()[static_cast<std::size_t>(f)];
-    EXPECT_LT((n - sigma / kS3).norm(), 1e-15);
+    EXPECT_LT((n - sigma / creepkit::test::kSqrt3).norm(), 1e-15);
     EXPECT_NEAR(o.face_offsets()[static_cast<std::size_t>(f)], 1.0, 1e-15);  // r_in = d_p/2
     EXPECT_GT((b - a).cross(c - a).dot(n), 0.0);
     // (a,b,c) are the x, y, z vertices if σxσyσz = +1, else (a,c,b)
@@ -103,7 +103,7 @@ TEST(CubePreset, HasUnitEdgeAndThreeAxes) {
   EXPECT_TRUE(c.centrally_symmetric());
   EXPECT_NEAR(c.volume(), 1.0, 1e-15);
   EXPECT_NEAR(c.inradius(), 0.5, 1e-15);
-  EXPECT_NEAR(c.circumradius(), kS3 / 2.0, 1e-15);
+  EXPECT_NEAR(c.circumradius(), creepkit::test::kSqrt3 / 2.0, 1e-15);
   EXPECT_NEAR(c.surface_area(), 6.0, 1e-14);
   for (double a : c.face_areas()) EXPECT_NEAR(a, 1.0, 1e-15);
 }
@@ -119,7 +119,7 @@ TEST(TetrahedronPreset, HasInradiusHalfAndFullFaceAxisSet) {
   // In-radius r = 1/2: edge a = 2√6 r = √6, volume a³/(6√2) = √3, circumradius 3r.
   EXPECT_NEAR(t.inradius(), 0.5, 1e-15);
   EXPECT_NEAR(t.circumradius(), 1.5, 1e-15);
-  EXPECT_NEAR(t.volume(), kS3, 1e-14);
+  EXPECT_NEAR(t.volume(), creepkit::test::kSqrt3, 1e-14);
   for (const auto& e : t.edges()) {
     EXPECT_NEAR((t.vertices()[static_cast<std::size_t>(e[1])] - t.vertices()[static_cast<std::size_t>(e[0])]).norm(),
                 std::sqrt(6.0), 1e-14);

@@ -1,6 +1,7 @@
 // CsvWriter and AtomicFile: the table lands only on close(), complete, at full precision.
 #include "creepkit/io/atomic_file.hpp"
 #include "creepkit/io/csv_writer.hpp"
+#include "support/files.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,24 +16,14 @@
 #include <string>
 
 namespace fs = std::filesystem;
+using creepkit::test::slurp;
 using ::testing::HasSubstr;
 
 namespace {
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("creepkit-test-csv-" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 }  // namespace
 
 TEST(CsvWriter, WritesHeaderAndRoundTripsDoublesExactly) {
-  const fs::path p = scratch("t.csv");
+  const fs::path p = (creepkit::test::scratch_dir("csv") / "t.csv");
   const double x = 0.1 + 0.2, tiny = 1.2345678901234567e-300;
   {
     creepkit::io::CsvWriter w(p, {"time", "gamma", "flag"});
@@ -62,7 +53,7 @@ TEST(CsvWriter, WritesHeaderAndRoundTripsDoublesExactly) {
 }
 
 TEST(CsvWriter, WithoutCloseLeavesNoFileAndKeepsThePreviousOne) {
-  const fs::path p = scratch("keep.csv");
+  const fs::path p = (creepkit::test::scratch_dir("csv") / "keep.csv");
   {
     creepkit::io::CsvWriter w(p, {"a"});
     w.row({1.0});
@@ -78,17 +69,17 @@ TEST(CsvWriter, WithoutCloseLeavesNoFileAndKeepsThePreviousOne) {
 }
 
 TEST(CsvWriter, RejectsWrongRowLengthAndBadColumnNames) {
-  const fs::path p = scratch("bad.csv");
+  const fs::path p = (creepkit::test::scratch_dir("csv") / "bad.csv");
   creepkit::io::CsvWriter w(p, {"a", "b"});
   EXPECT_THAT([&] { w.row({1.0}); },
               ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("row has 1 values, the header 2")));
-  EXPECT_THROW(creepkit::io::CsvWriter(scratch("bad2.csv"), {"a,b"}), std::invalid_argument);
+  EXPECT_THROW(creepkit::io::CsvWriter((creepkit::test::scratch_dir("csv") / "bad2.csv"), {"a,b"}), std::invalid_argument);
   EXPECT_THAT([&] { creepkit::io::CsvWriter(fs::path("/nonexistent-dir/x.csv"), {"a"}); },
               ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("/nonexistent-dir/x.csv")));
 }
 
 TEST(AtomicFile, CommitRenamesOntoTarget) {
-  const fs::path p = scratch("a.bin");
+  const fs::path p = (creepkit::test::scratch_dir("csv") / "a.bin");
   creepkit::io::AtomicFile f(p);
   { std::ofstream(f.temp_path()) << "payload"; }
   EXPECT_FALSE(fs::exists(p));

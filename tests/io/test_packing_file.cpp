@@ -2,6 +2,7 @@
 #include "creepkit/core/dynamics/random_sequential_addition.hpp"
 #include "creepkit/io/h5md_writer.hpp"
 #include "creepkit/io/packing_file.hpp"
+#include "support/files.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -14,11 +15,6 @@ namespace fs = std::filesystem;
 using namespace creepkit;
 
 namespace {
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("creepkit-test-packing-" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
 }  // namespace
 
 TEST(PackingFile, RoundTripsStateModelAndContacts) {
@@ -33,7 +29,7 @@ TEST(PackingFile, RoundTripsStateModelAndContacts) {
   for (std::size_t i = 0; i < x.size(); ++i) x.s_unwrapped[i] += Eigen::Vector3d(1.0, -2.0, 0.0) * static_cast<double>(i % 3);
   const core::Evaluation ev = core::evaluate_configuration(x, model);
   ASSERT_GT(ev.contacts.size(), 10u);
-  const fs::path p = scratch("pack.h5");
+  const fs::path p = (creepkit::test::scratch_dir("packing") / "pack.h5");
   io::write_packing(p, x, ev, io::model_parameters(model, 2e-4, {{"seed", 5}}), "test");
   const io::Packing back = io::read_packing(p);
   EXPECT_EQ(back.pressure, 2e-4);
@@ -54,7 +50,7 @@ TEST(PackingFile, RoundTripsStateModelAndContacts) {
 }
 
 TEST(PackingFile, RefusesATrajectoryWithoutParameters) {
-  const fs::path p = scratch("plain.h5");
+  const fs::path p = (creepkit::test::scratch_dir("packing") / "plain.h5");
   io::H5mdLayout layout;
   layout.n_grains = 2;
   auto w = io::H5mdWriter::create(p, layout);
@@ -67,7 +63,7 @@ TEST(PackingFile, RefusesATrajectoryWithoutParameters) {
   w.close();
   EXPECT_THAT([&] { io::read_packing(p); },
               ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("/parameters/pressure: missing")));
-  EXPECT_THAT([&] { io::read_packing(scratch("nonexistent.h5")); },
+  EXPECT_THAT([&] { io::read_packing((creepkit::test::scratch_dir("packing") / "nonexistent.h5")); },
               ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("nonexistent.h5")));
 }
 
@@ -82,13 +78,13 @@ TEST(PackingFile, MalformedShapeParametersNameTheFileAndField) {
   const core::Evaluation ev = core::evaluate_configuration(x, model);
   nlohmann::json bad_name = io::model_parameters(model, 1e-4, {});
   bad_name["shape"]["name"] = 7;
-  const fs::path p1 = scratch("badname.h5");
+  const fs::path p1 = (creepkit::test::scratch_dir("packing") / "badname.h5");
   io::write_packing(p1, x, ev, bad_name, "test");
   EXPECT_THAT([&] { io::read_packing(p1); },
               ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr(p1.string() + ": /parameters/shape/name: not a string")));
   nlohmann::json bad_vertex = io::model_parameters(model, 1e-4, {});
   bad_vertex["shape"]["vertices"][2] = "x";
-  const fs::path p2 = scratch("badvertex.h5");
+  const fs::path p2 = (creepkit::test::scratch_dir("packing") / "badvertex.h5");
   io::write_packing(p2, x, ev, bad_vertex, "test");
   EXPECT_THAT([&] { io::read_packing(p2); },
               ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr(p2.string() + ": /parameters/shape/vertices: row 2")));
