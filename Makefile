@@ -6,7 +6,10 @@ SHELL := /bin/bash
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 RELEASE := build/release
 ASAN := build/asan
-CMAKE_COMMON := -G Ninja -DPython3_EXECUTABLE=/usr/bin/python3
+# Unity builds (CMake batches of 8 sources per translation unit): each header is parsed and each common
+# template instantiated once per batch instead of once per file. Measured on the non-test targets of the
+# Release build: 338 instead of 503 CPU-seconds (-33%); the test programs -27% (docs/benchmarks.md).
+CMAKE_COMMON := -G Ninja -DPython3_EXECUTABLE=/usr/bin/python3 -DCMAKE_UNITY_BUILD=ON
 # The sanitizer build compiles only what the tests labelled fast need (the apps their CLI tests run).
 # Sanitizer build: GCC, line tables only (-g1: sanitizer reports keep file:line; full debug info would
 # double the compile time, the largest part of `make test`).
