@@ -3,7 +3,7 @@
 creepkit-study run of data/paper.ini (docs/reproduction.md).
 
     reproduction_checks.py OUTDIR [--main p1e-4] [--other p2e-5] [--shown 4e-7] [--extra GROUP ...]
-                          [--json OUT.json] [--markdown OUT.md]
+                          [--compare GROUP_A:GROUP_B ...] [--json OUT.json] [--markdown OUT.md]
 
 Reads OUTDIR/summary.json (run status, kinds), OUTDIR/GROUP/tau1.json, OUTDIR/GROUP/fit.json and, per run,
 uniform.h5 (/macro: gamma, eps_v, eps_xx, eps_transverse against time), log.h5 (mean rates at t_mid) and
@@ -11,6 +11,11 @@ intervals.h5 (std and alpha of eps_xx,i, xi, from t_a = 20 tau_1). Only runs wit
 the checks; the others are listed with the t/tau_1 they reached. Curves are averaged over the packings of
 each sigma_ext on a common log grid of t/tau_1. Every criterion is printed with the numbers it judges, and
 was fixed before the runs were looked at (docs/reproduction.md "Criteria").
+
+--compare A:B compares each done run of group A with the run of group B on the same packing at the same
+sigma_ext, at equal t/tau_1 (each group's own tau_1): gamma_A/gamma_B and eps_v of both at 0.1 ... 100 tau_1,
+max |gamma_A - gamma_B| / max gamma_B over B's frames (the Delta t-halving measure of physics.md 5.3), and
+the contact changes of both. Use it for an integrator check (same tau_1: equal times) or a D_c comparison.
 """
 import argparse
 import json
@@ -117,9 +122,10 @@ def mean_curve(runs, tau1, key, x):
 
 
 class Checks:
-    def __init__(self, outdir, main, other, shown, extra=()):
+    def __init__(self, outdir, main, other, shown, extra=(), compare=()):
         self.outdir = outdir
         self.extra = list(extra)
+        self.compare = list(compare)
         self.summary = load_json(os.path.join(outdir, "summary.json"))
         self.rows = self.summary["rows"]
         self.main, self.other, self.shown = main, other, shown
@@ -328,7 +334,7 @@ class Checks:
 
     def dt_and_sensitivity(self):
         out = {}
-        for g in (self.main, self.other):
+        for g in (self.main, self.other, *self.extra):
             for r in self.rows:
                 if r["group"] == g and r["kind"] == "dt-check" and r.get("status") == "done":
                     out.setdefault(g, {})["dt_check_rel_diff"] = r.get("dt_check_rel_diff")
@@ -366,6 +372,40 @@ class Checks:
                     out[f"{g}/{r.name}"] = {"error": str(e)}
         return out
 
+    def comparison(self, ga, gb):
+        """Group A's runs against group B's on the same packing and sigma_ext, at equal t/tau_1."""
+        ta, tb = self.tau1(ga), self.tau1(gb)
+        out = {"tau1_a": ta, "tau1_b": tb, "runs": {}}
+        for a in self.group_runs(ga):
+            b = [r for r in self.group_runs(gb) if r.sigma == a.sigma and r.packing == a.packing]
+            if not b:
+                continue
+            b = b[0]
+            ma, mb = a.macro(), b.macro()
+            xb = mb["time"] / tb
+            keep = (xb > 0) & (xb <= ma["time"][-1] / ta + 1e-9)
+            ga_on_b = np.interp(xb[keep] * ta, ma["time"], ma["gamma"])
+            rel = float(np.max(np.abs(ga_on_b - mb["gamma"][keep])) / np.max(np.abs(mb["gamma"][keep])))
+            at_x = {}
+            for x in (0.1, 1, 3, 10, 30, 100):
+                if x * ta > ma["time"][-1] or x * tb > mb["time"][-1]:
+                    continue
+                at_x[x] = {"gamma_a_over_b": at(ma, "gamma", x * ta) / at(mb, "gamma", x * tb),
+                           "eps_v_a": at(ma, "eps_v", x * ta), "eps_v_b": at(mb, "eps_v", x * tb)}
+            ev = np.interp(xb[keep] * ta, ma["time"], ma["eps_v"])
+            k = int(np.argmin(ev))
+            entry = {"b_run": b.name, "max_abs_gamma_diff_over_max_gamma_b": rel, "at_t_over_tau1": at_x,
+                     "eps_v_a_min": float(ev[k]), "eps_v_a_t_min_over_tau1": float(xb[keep][k]),
+                     "eps_v_a_rise_after_min": float(ev[-1] - ev[k]),
+                     "wall_seconds_a": a.row.get("wall_seconds"), "wall_seconds_b": b.row.get("wall_seconds")}
+            for tag, r, t1 in (("a", a, ta), ("b", b, tb)):
+                try:
+                    entry[f"contacts_{tag}"] = r.contact_changes(t1)
+                except (OSError, KeyError) as e:
+                    entry[f"contacts_{tag}"] = {"error": str(e)}
+            out["runs"][a.name] = entry
+        return out
+
     def run_all(self):
         for g in (self.main,):
             if self.group_runs(g):
@@ -390,6 +430,7 @@ class Checks:
             sub.c1_gamma(g)
             sub.c2_c3_strain(g)
             extra["extra_groups"][g] = sub.results
+        extra["comparisons"] = {f"{a}:{b}": self.comparison(a, b) for a, b in self.compare}
         return {"outdir": self.outdir, "description": self.summary.get("description"), "results": self.results,
                 "status": self.status(), **extra}
 
@@ -429,13 +470,20 @@ def main(argv=None):
     p.add_argument("--shown", type=float, default=4e-7, help="sigma_ext of the run of Figs. 2 and 3a [Y]")
     p.add_argument("--extra", action="append", default=[], metavar="GROUP",
                    help="also judge results 1-3 and the contact changes of this group (repeatable)")
+    p.add_argument("--compare", action="append", default=[], metavar="A:B",
+                   help="compare group A's runs with group B's (same packing and sigma_ext, equal t/tau_1; repeatable)")
     p.add_argument("--json", help="write the full report (every number) here")
     p.add_argument("--markdown", help="write the verdict table here")
     a = p.parse_args(argv)
     if not os.path.exists(os.path.join(a.outdir, "summary.json")):
         sys.exit(f"reproduction_checks.py: error: {a.outdir}/summary.json: no such file (run creepkit-study first, "
                  "or creepkit-study STUDY.ini --summary-only)")
-    rep = finite_or_none(Checks(a.outdir, a.main, a.other, a.shown, a.extra).run_all())
+    pairs = []
+    for c in a.compare:
+        if c.count(":") != 1 or not all(c.split(":")):
+            p.error(f"--compare {c}: expected GROUP_A:GROUP_B")
+        pairs.append(tuple(c.split(":")))
+    rep = finite_or_none(Checks(a.outdir, a.main, a.other, a.shown, a.extra, pairs).run_all())
     text = json.dumps(rep, indent=1, allow_nan=False)
     if a.json:
         tmp = a.json + ".tmp"
@@ -454,6 +502,8 @@ def main(argv=None):
     print("controls:", json.dumps(rep["controls"]))
     print("plasticity (contact changes):", json.dumps(rep["plasticity"]))
     print("dt-check and sensitivity:", json.dumps(rep["dt_check_and_sensitivity"])[:800])
+    for k, v in rep["comparisons"].items():
+        print(f"compare {k}:", json.dumps(v)[:1200])
 
 
 if __name__ == "__main__":
