@@ -18,6 +18,12 @@ function(creepkit_test_exe name dir label)
   # test files markedly faster, which is most of `make test`'s budget.
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   if(CREEPKIT_SANITIZE)
+    # Under the sanitizers, the test code itself at -O0 (the libraries it tests keep -O1 and are instrumented
+    # the same way): an instrumented test file compiles about a third faster (test_pair_kernel_octahedron.cpp:
+    # 52 instead of 77 CPU-seconds), and the test programs are most of the sanitizer build.
+    target_compile_options(${name} PRIVATE -O0)
+  endif()
+  if(CREEPKIT_SANITIZE)
     # Under the sanitizers every process start costs ~1 s (shadow memory, interceptors): run each test
     # program once, all its tests in one process, instead of one process per test.
     add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
