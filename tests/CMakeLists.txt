@@ -17,10 +17,12 @@ function(creepkit_test_exe name dir label)
   # Test code itself needs no -O3 (the libraries it calls keep their flags): -O1 compiles the template-heavy
   # test files markedly faster, which is most of `make test`'s budget.
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
-  if(CREEPKIT_SANITIZE)
+  if(CREEPKIT_SANITIZE AND NOT name STREQUAL "test_core")
     # Under the sanitizers, the test code itself at -O0 (the libraries it tests keep -O1 and are instrumented
     # the same way): an instrumented test file compiles about a third faster (test_pair_kernel_octahedron.cpp:
-    # 52 instead of 77 CPU-seconds), and the test programs are most of the sanitizer build.
+    # 52 instead of 77 CPU-seconds), and the test programs are most of the sanitizer build. Not test_core:
+    # its brute-force references (all pairs over image shifts, half-space vertex enumeration) run in the test
+    # code, and at -O0 they took 92 s instead of about 20.
     target_compile_options(${name} PRIVATE -O0)
   endif()
   if(CREEPKIT_SANITIZE)

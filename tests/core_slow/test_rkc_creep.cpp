@@ -212,10 +212,10 @@ TEST(RkcCreep, LargestRateEigenvalueIsBelowTheFaceFaceChainEstimate) {
   EXPECT_LT(lambda, 4 * 0.48714 * 1.05);  // physics.md §5.3: λ_max ≈ 4 k_ref/D_g ≈ 1.95/t_0 (Mode B)
 }
 
-class RkcCreepStep : public ::testing::TestWithParam<int> {};
-
-TEST_P(RkcCreepStep, GammaAgreesWithHeunAtTheDefaultStepWithinOnePercentOfMaxGamma) {
-  const int k = GetParam();
+// One test for the five step multiples, so that one process computes the Heun reference once (ctest runs
+// every test in its own process; as five parameterised tests the reference was computed five times).
+static void expect_rkc_agrees_with_heun(int k) {
+  SCOPED_TRACE("k = " + std::to_string(k));
   const double dt_heun = heun_default_dt();
   const double dt = k * dt_heun;
   const int s = RkcIntegrator::stages_for(dt, 4 * 0.48714, 0.8);  // λ_max from physics.md §5.3, 20% margin
@@ -245,4 +245,6 @@ TEST_P(RkcCreepStep, GammaAgreesWithHeunAtTheDefaultStepWithinOnePercentOfMaxGam
       evals_per_t_heun / evals_per_t_rkc, ref.cpu_seconds, run.cpu_seconds, run.worst_h_excess);
 }
 
-INSTANTIATE_TEST_SUITE_P(StepMultiples, RkcCreepStep, ::testing::Values(10, 30, 100, 300, 600));
+TEST(RkcCreepStep, GammaAgreesWithHeunAtStepMultiples10To600WithinOnePercentOfMaxGamma) {
+  for (int k : {10, 30, 100, 300, 600}) expect_rkc_agrees_with_heun(k);
+}
