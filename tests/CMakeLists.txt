@@ -68,12 +68,14 @@ if(TARGET creepkit-creep)
            COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/check_killed_creep_run_stays_readable.py
                    $<TARGET_FILE:creepkit-creep> ${CMAKE_CURRENT_SOURCE_DIR}/data/packings/oct_n64_p1e-3_s3.h5
                    ${CMAKE_CURRENT_BINARY_DIR}/io_python_killed)
-  set_tests_properties(io_python_killed_creep_run_stays_readable PROPERTIES LABELS python TIMEOUT 300
+  # COST: ctest starts the most costly tests first. A fresh clone has no timing history, so without it
+  # the longest tests (this one 20 s, python_plots 46 s) start last and run alone at the end.
+  set_tests_properties(io_python_killed_creep_run_stays_readable PROPERTIES LABELS python TIMEOUT 300 COST 20
                        ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
 endif()
 # --- end io python checks ---
 
 # --- figure scripts: every scripts/plots/fig*.py on synthetic inputs in the documented layouts ---
 add_test(NAME python_plots COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plots.py)
-set_tests_properties(python_plots PROPERTIES LABELS python TIMEOUT 600
+set_tests_properties(python_plots PROPERTIES LABELS python TIMEOUT 600 COST 46
                      ENVIRONMENT "MPLBACKEND=Agg;HDF5_USE_FILE_LOCKING=FALSE")
