@@ -23,8 +23,6 @@ namespace creepkit::study {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string number_text(double x) { return core::format_shortest(x); }
-
 namespace {
 
 // Default Δt of creepkit-creep in Mode B with Y = 1 (physics.md §5.3): 0.25 D_g/k_ref, k_ref = 0.48714 Y d_p.
@@ -34,7 +32,7 @@ std::string join_numbers(const std::vector<double>& v) {
   std::string s;
   for (double x : v) {
     if (!s.empty()) s += ',';
-    s += number_text(x);
+    s += core::format_shortest(x);
   }
   return s;
 }
@@ -164,7 +162,7 @@ void Study::plan() {
       }
       if (gc.sensitivity.kind != Sensitivity::Kind::kNone) {
         const bool dc = gc.sensitivity.kind == Sensitivity::Kind::kDcFactor;
-        const std::string tag = dc ? "dc" + number_text(gc.sensitivity.dc_factor) : "modeA";
+        const std::string tag = dc ? "dc" + core::format_shortest(gc.sensitivity.dc_factor) : "modeA";
         RunPlan r = make_run("sens-" + tag + "_" + sigma_label(gc.sensitivity.sigma_ext) + "_" + g.packing_labels[0],
                              "sensitivity", gc.sensitivity.sigma_ext, 0, gc.sensitivity.duration);
         if (dc) r.dc_factor = gc.sensitivity.dc_factor;
@@ -197,7 +195,7 @@ void Study::plan() {
         Command c;
         fs::path summary = packing;
         summary.replace_extension(".json");
-        c.argv = {bin("creepkit-jam"), "--n", std::to_string(gc.n), "--pressure", number_text(gc.pressure), "--seed",
+        c.argv = {bin("creepkit-jam"), "--n", std::to_string(gc.n), "--pressure", core::format_shortest(gc.pressure), "--seed",
                   std::to_string(seed), "--shape", gc.shape, "-o", packing.string(), "--summary", summary.string(),
                   "--threads", std::to_string(opt_.threads)};
         c.argv.insert(c.argv.end(), gc.jam_args.begin(), gc.jam_args.end());
@@ -336,13 +334,13 @@ std::optional<Command> Study::creep_command(const GroupPlan& g, const RunPlan& r
   const GroupConfig& gc = *g.cfg;
   Command c;
   c.argv = {bin("creepkit-creep"), g.packings[r.packing].string(), "-o", r.traj.string(), "--sigma-ext",
-            number_text(r.sigma_ext), "--mode", r.mode};
+            core::format_shortest(r.sigma_ext), "--mode", r.mode};
   double dt = 0.0;
   if (r.kind == "pilot") {
-    c.argv.insert(c.argv.end(), {"--duration", number_text(gc.pilot_duration), "--D-c", number_text(gc.D_c),
+    c.argv.insert(c.argv.end(), {"--duration", core::format_shortest(gc.pilot_duration), "--D-c", core::format_shortest(gc.D_c),
                                  "--frames-per-decade", std::to_string(gc.frames_per_decade), "--frames-every",
-                                 number_text(round_significant(gc.pilot_duration / 100.0, 2))});
-    if (gc.dt > 0.0) c.argv.insert(c.argv.end(), {"--dt", number_text(gc.dt)});
+                                 core::format_shortest(round_significant(gc.pilot_duration / 100.0, 2))});
+    if (gc.dt > 0.0) c.argv.insert(c.argv.end(), {"--dt", core::format_shortest(gc.dt)});
     dt = gc.dt > 0.0 ? gc.dt : (gc.mode == "B" ? kModeBDefaultDt : 0.0);
     if (dt > 0.0) c.estimated_steps = gc.pilot_duration / dt;
   } else {
@@ -351,15 +349,15 @@ std::optional<Command> Study::creep_command(const GroupPlan& g, const RunPlan& r
     // A D_c/F sensitivity run: τ_1 ∝ D_c (physics.md §5.4), so its times in τ_1 are converted with F τ_1.
     const double tau1 = t["tau1"].get<double>() * r.dc_factor;
     const RunTimes rt = run_times(gc, tau1, r.duration_tau1);
-    c.argv.insert(c.argv.end(), {"--duration", number_text(rt.duration), "--D-c",
-                                 number_text(t["D_c"].get<double>() * r.dc_factor), "--frames-log-from",
-                                 number_text(rt.frames_from), "--frames-per-decade", std::to_string(gc.frames_per_decade),
-                                 "--frames-every", number_text(rt.uniform_every)});
+    c.argv.insert(c.argv.end(), {"--duration", core::format_shortest(rt.duration), "--D-c",
+                                 core::format_shortest(t["D_c"].get<double>() * r.dc_factor), "--frames-log-from",
+                                 core::format_shortest(rt.frames_from), "--frames-per-decade", std::to_string(gc.frames_per_decade),
+                                 "--frames-every", core::format_shortest(rt.uniform_every)});
     if (!rt.frames_at.empty()) c.argv.insert(c.argv.end(), {"--frames-at", join_numbers(rt.frames_at)});
-    if (rt.observables_every > 0.0) c.argv.insert(c.argv.end(), {"--observables-every", number_text(rt.observables_every)});
+    if (rt.observables_every > 0.0) c.argv.insert(c.argv.end(), {"--observables-every", core::format_shortest(rt.observables_every)});
     if (r.mode == gc.mode) {  // Mode A sensitivity runs take creepkit-creep's Mode A default Δt
       dt = t["dt"].get<double>() * r.dt_factor;
-      if (gc.dt > 0.0 || r.dt_factor != 1.0) c.argv.insert(c.argv.end(), {"--dt", number_text(dt)});
+      if (gc.dt > 0.0 || r.dt_factor != 1.0) c.argv.insert(c.argv.end(), {"--dt", core::format_shortest(dt)});
       c.estimated_steps = rt.duration / dt;
     }
   }
@@ -393,7 +391,7 @@ Command Study::analyze_command(const GroupPlan& g, const RunPlan& r, const std::
     c.argv.insert(c.argv.end(), {"--frames", "uniform", "--pairs", "consecutive"});
   } else {
     const RunTimes t = run_times(gc, (*g.tau1)["tau1"].get<double>() * r.dc_factor, r.duration_tau1);
-    c.argv.insert(c.argv.end(), {"--t-a", number_text(t.t_a), "--t-b", join_numbers(t.t_b)});
+    c.argv.insert(c.argv.end(), {"--t-a", core::format_shortest(t.t_a), "--t-b", join_numbers(t.t_b)});
     extra = &gc.analyze_intervals_args;
   }
   c.argv.insert(c.argv.end(), {"--threads", std::to_string(opt_.threads)});

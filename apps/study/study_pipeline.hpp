@@ -106,7 +106,4 @@ class Study {
   std::vector<std::optional<Command>> commands_;
 };
 
-/// Shortest decimal text that reads back as exactly x (std::to_chars).
-std::string number_text(double x);
-
 }  // namespace creepkit::study

@@ -1,6 +1,7 @@
 // creepkit-study: OUTDIR/summary.csv and summary.json (columns documented in docs/study.md).
 #include "study_pipeline.hpp"
 
+#include "creepkit/core/format.hpp"
 #include "creepkit/io/atomic_file.hpp"
 #include "creepkit/io/result_file.hpp"
 #include "creepkit/io/trajectory_reader.hpp"
@@ -84,7 +85,7 @@ std::string cell(const json& v) {
   if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
   if (v.is_number()) {
     const double x = v.get<double>();
-    return std::isfinite(x) ? number_text(x) : "nan";
+    return std::isfinite(x) ? core::format_shortest(x) : "nan";
   }
   return "nan";
 }
