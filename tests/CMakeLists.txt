@@ -1,19 +1,9 @@
-# One GoogleTest executable per directory. Label "fast": run by the sanitizer build too.
-# A directory whose name ends in _slow is labelled "slow" (Release build only).
-function(creepkit_test_exe name dir label)
-  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
-  if(NOT _src)
-    return()
-  endif()
-  add_executable(${name} ${_src})
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock creepkit_warnings)
+# Compile settings every test program shares (and the precompiled-header owner below, whose flags must match).
+function(creepkit_test_settings name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})   # "support/…": shared test helpers
   target_compile_definitions(${name} PRIVATE
     CREEPKIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     CREEPKIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  # GoogleTest, GoogleMock and Eigen headers dominate the compile time of every test file: precompile them
-  # once per test program.
-  target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense> <vector> <string>)
   # Test code itself needs no -O3 (the libraries it calls keep their flags): -O1 compiles the template-heavy
   # test files markedly faster, which is most of `make test`'s budget.
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
@@ -24,6 +14,34 @@ function(creepkit_test_exe name dir label)
     # its brute-force references (all pairs over image shifts, half-space vertex enumeration) run in the test
     # code, and at -O0 they took 92 s instead of about 20.
     target_compile_options(${name} PRIVATE -O0)
+  endif()
+endfunction()
+
+# GoogleTest, GoogleMock and Eigen headers dominate the compile time of every test file: one precompiled
+# header serves every test program of a build (REUSE_FROM below). A header per program cost more than it
+# saved: most programs are one unity translation unit, and generating a header takes about 7 CPU-seconds
+# against about 2 saved per translation unit. Its owner is this one-line object library, compiled with
+# the test programs' flags (a header built with other flags is refused: -Winvalid-pch is an error here).
+add_library(creepkit_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/pch_anchor.cpp)
+target_link_libraries(creepkit_test_pch PRIVATE creepkit::core GTest::gtest GTest::gmock creepkit_warnings)
+creepkit_test_settings(creepkit_test_pch)
+target_precompile_headers(creepkit_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense> <vector> <string>)
+
+# One GoogleTest executable per directory. Label "fast": run by the sanitizer build too.
+# A directory whose name ends in _slow is labelled "slow" (Release build only).
+function(creepkit_test_exe name dir label)
+  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT _src)
+    return()
+  endif()
+  add_executable(${name} ${_src})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock creepkit_warnings)
+  creepkit_test_settings(${name})
+  if(CREEPKIT_SANITIZE AND name STREQUAL "test_core")
+    # test_core keeps -O1 under the sanitizers (above), so it cannot use the -O0 header.
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense> <vector> <string>)
+  else()
+    target_precompile_headers(${name} REUSE_FROM creepkit_test_pch)
   endif()
   if(CREEPKIT_SANITIZE)
     # Under the sanitizers every process start costs ~1 s (shadow memory, interceptors): run each test
