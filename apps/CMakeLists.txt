@@ -5,6 +5,10 @@ add_library(creepkit_app_common STATIC ${_common})
 target_include_directories(creepkit_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(creepkit_app_common PUBLIC creepkit::io creepkit::analysis Boost::program_options
                       creepkit_version PRIVATE creepkit_warnings)
+# The heavy headers every program includes (option parsing, JSON, Eigen), precompiled once here and reused
+# by each program (REUSE_FROM below: the programs link this library, so their flags are its flags).
+target_precompile_headers(creepkit_app_common PRIVATE <boost/program_options.hpp> <nlohmann/json.hpp>
+                          <Eigen/Dense> <iostream> <string> <vector>)
 
 file(GLOB _dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(_d IN LISTS _dirs)
@@ -14,6 +18,7 @@ foreach(_d IN LISTS _dirs)
     if(_src)
       add_executable(creepkit-${_name} ${_src})
       target_link_libraries(creepkit-${_name} PRIVATE creepkit_app_common creepkit_warnings)
+      target_precompile_headers(creepkit-${_name} REUSE_FROM creepkit_app_common)
       set_target_properties(creepkit-${_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
     endif()
   endif()
