@@ -16,6 +16,13 @@ else()
 endif()
 
 if(CREEPKIT_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Every UBSan check except two: `null` and `alignment` check each reference binding and each pointer use,
+  # which in Eigen's expression templates is nearly every line, and they doubled the compile time of the
+  # sanitizer build (one libcore translation unit: 59 CPU-s with them, 27 without; docs/benchmarks.md). A
+  # null dereference still stops the test with AddressSanitizer's SEGV report and stack, and a misaligned
+  # Eigen packet load faults the same way; signed overflow, shifts, bounds, object size, float casts,
+  # pointer overflow, enum/bool loads, missing returns and the rest stay on.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=null,alignment -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
