@@ -88,8 +88,6 @@ nlohmann::json s_json(const std::optional<SvsGammaResult>& r) {
           {"t_max", r->t_max}};
 }
 
-std::string csv_number(double x) { return core::format_shortest(x); }
-
 std::string csv_text(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
@@ -406,7 +404,7 @@ void write_csv(const std::filesystem::path& path, const FitOutput& out) {
     text += csv_text(inputs);
     for (double x : v) {
       text += ',';
-      text += csv_number(x);
+      text += core::format_shortest(x);
     }
     text += "\n";
   };
