@@ -11,8 +11,9 @@ function(creepkit_test_settings name)
     # Under the sanitizers, the test code itself at -O0 (the libraries it tests keep -O1 and are instrumented
     # the same way): an instrumented test file compiles about a third faster (test_pair_kernel_octahedron.cpp:
     # 52 instead of 77 CPU-seconds), and the test programs are most of the sanitizer build. Not test_core:
-    # its brute-force references (all pairs over image shifts, half-space vertex enumeration) run in the test
-    # code, and at -O0 they took 92 s instead of about 20.
+    # the Eigen calls GCC leaves out of line in the -O1 libraries link to the first copy of each inline
+    # function, the test objects' own; at -O0 the library's geometry ran unoptimised, and test_core took 92 s
+    # instead of about 20 (docs/benchmarks.md, "make test wall time under the budget").
     target_compile_options(${name} PRIVATE -O0)
   endif()
 endfunction()
@@ -22,10 +23,11 @@ endfunction()
 # saved: most programs are one unity translation unit, and generating a header takes about 7 CPU-seconds
 # against about 2 saved per translation unit. Its owner is this one-line object library, compiled with
 # the test programs' flags (a header built with other flags is refused: -Winvalid-pch is an error here).
+set(CREEPKIT_TEST_PCH_HEADERS <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense> <vector> <string>)
 add_library(creepkit_test_pch OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/pch_anchor.cpp)
 target_link_libraries(creepkit_test_pch PRIVATE creepkit::core GTest::gtest GTest::gmock creepkit_warnings)
 creepkit_test_settings(creepkit_test_pch)
-target_precompile_headers(creepkit_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense> <vector> <string>)
+target_precompile_headers(creepkit_test_pch PRIVATE ${CREEPKIT_TEST_PCH_HEADERS})
 
 # One GoogleTest executable per directory. Label "fast": run by the sanitizer build too.
 # A directory whose name ends in _slow is labelled "slow" (Release build only).
@@ -39,7 +41,7 @@ function(creepkit_test_exe name dir label)
   creepkit_test_settings(${name})
   if(CREEPKIT_SANITIZE AND name STREQUAL "test_core")
     # test_core keeps -O1 under the sanitizers (above), so it cannot use the -O0 header.
-    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <gmock/gmock.h> <Eigen/Dense> <vector> <string>)
+    target_precompile_headers(${name} PRIVATE ${CREEPKIT_TEST_PCH_HEADERS})
   else()
     target_precompile_headers(${name} REUSE_FROM creepkit_test_pch)
   endif()
