@@ -67,7 +67,7 @@ if(CREEPKIT_BUILD_APPS)
   add_dependencies(test_apps creepkit-analyze creepkit-fit creepkit-export)   # the command-line tests run the built program
   creepkit_test_exe(test_apps_slow apps_slow slow creepkit::io)
   if(TARGET test_apps_slow)
-    add_dependencies(test_apps_slow creepkit-creep creepkit-study creepkit-analyze creepkit-fit)
+    add_dependencies(test_apps_slow creepkit-creep creepkit-jam creepkit-study creepkit-analyze creepkit-fit)
   endif()
 endif()
 

@@ -5,6 +5,7 @@
 // then log-spaced, uniform and requested frames, each with its contacts and observables) and the
 // checkpoints; RunControl (below) asks for checkpoints by wall time, step count and on SIGINT/SIGTERM and
 // prints the progress. --resume continues bit for bit.
+#include "checkpoint_every.hpp"
 #include "cli.hpp"
 #include "parse_numbers.hpp"
 
@@ -37,36 +38,8 @@ namespace {
 std::atomic<int> g_signal{0};
 extern "C" void on_signal(int sig) { g_signal = sig; }
 
-struct CheckpointEvery {
-  double seconds = 600.0;
-  std::int64_t steps = 0;
-};
-
-CheckpointEvery parse_checkpoint_every(const std::string& s) {
-  CheckpointEvery c;
-  auto number = [&](std::size_t len) {
-    const std::string n = s.substr(0, s.size() - len);
-    std::size_t used = 0;
-    const double v = std::stod(n, &used);
-    if (used != n.size() || !(v > 0)) throw po::error("--checkpoint-every " + s + ": expected e.g. 10min, 90s or 5000steps");
-    return v;
-  };
-  try {
-    if (s.size() > 5 && s.substr(s.size() - 5) == "steps") {
-      c.steps = static_cast<std::int64_t>(number(5));
-      c.seconds = 0;
-    } else if (s.size() > 3 && s.substr(s.size() - 3) == "min") {
-      c.seconds = 60.0 * number(3);
-    } else if (s.size() > 1 && s.back() == 's') {
-      c.seconds = number(1);
-    } else {
-      throw po::error("--checkpoint-every " + s + ": expected e.g. 10min, 90s or 5000steps");
-    }
-  } catch (const std::invalid_argument&) {
-    throw po::error("--checkpoint-every " + s + ": expected e.g. 10min, 90s or 5000steps");
-  }
-  return c;
-}
+using app::CheckpointEvery;
+using app::parse_checkpoint_every;
 
 // Checkpoint policy (wall time / steps / SIGINT, SIGTERM) and the progress bar (a terminal) or periodic
 // status line (otherwise) on stderr.

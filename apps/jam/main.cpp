@@ -1,22 +1,32 @@
 // creepkit-jam: a jammed packing at hydrostatic pressure P (physics.md §4): random sequential addition
 // at phi_0, then FIRE minimisation of H = U + P Omega over grains and cell, run as
-// core::OverdampedBackend::jam (dynamics/backend.hpp) with a progress observer. Writes the packing
-// (one-frame creepkit H5MD with contacts and parameters) and a JSON summary.
+// core::OverdampedBackend::jam (dynamics/backend.hpp) with an observer that prints the progress and asks
+// for checkpoints (by wall time or iterations, and on SIGINT/SIGTERM). Writes the packing (one-frame
+// creepkit H5MD with contacts and parameters) and a JSON summary. --resume continues from the checkpoint
+// bit for bit: the packing is the one the uninterrupted run writes.
+#include "checkpoint_every.hpp"
 #include "cli.hpp"
 
 #include "creepkit/core/contact/contact_statistics.hpp"
 #include "creepkit/core/dynamics/builtin_backend.hpp"
 #include "creepkit/io/atomic_file.hpp"
+#include "creepkit/io/checkpoint.hpp"
 #include "creepkit/io/packing_file.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
+#include <atomic>
+#include <cmath>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
+#include <optional>
 #include <vector>
 
 namespace po = boost::program_options;
@@ -30,21 +40,111 @@ json matrix_json(const Eigen::Matrix3d& m) {
   return a;
 }
 
-// The FIRE progress line on stderr (rewritten in place on a terminal).
-class JamProgress final : public creepkit::core::Observer {
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal = sig; }
+
+// The FIRE progress line on stderr (rewritten in place on a terminal) every progress_every iterations, and
+// the checkpoint policy: a checkpoint when the interval (wall time or iterations) has passed, and a
+// checkpoint and stop on SIGINT/SIGTERM. Checkpoints are written by `write`.
+class JamControl final : public creepkit::core::Observer {
  public:
-  explicit JamProgress(bool tty) : tty_(tty) {}
+  JamControl(creepkit::app::CheckpointEvery every, bool quiet, bool tty,
+             std::function<void(const creepkit::core::JammingCheckpoint&)> write)
+      : every_(every), quiet_(quiet), tty_(tty), write_(std::move(write)), last_ckpt_(std::chrono::steady_clock::now()) {}
   creepkit::core::Action on_progress(const creepkit::core::Progress& p) override {
+    using creepkit::core::Action;
     const creepkit::core::JammingProgress& g = p.jamming;
-    std::fprintf(stderr, "%sjam: iteration %lld  H = %.12g  phi = %.5f  residuals F %.2e M %.2e sigma %.2e%s",
-                 tty_ ? "\r" : "", static_cast<long long>(g.iteration), g.enthalpy, g.phi, g.residuals.force,
-                 g.residuals.moment, g.residuals.stress, tty_ ? "   " : "\n");
-    return creepkit::core::Action::kContinue;
+    if (p.report && !quiet_)
+      std::fprintf(stderr, "%sjam: iteration %lld  H = %.12g  phi = %.5f  residuals F %.2e M %.2e sigma %.2e%s",
+                   tty_ ? "\r" : "", static_cast<long long>(g.iteration), g.enthalpy, g.phi, g.residuals.force,
+                   g.residuals.moment, g.residuals.stress, tty_ ? "   " : "\n");
+    signal_ = g_signal.load();
+    if (signal_) return Action::kCheckpointAndStop;
+    const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_ckpt_).count();
+    const bool due = (every_.steps > 0 && static_cast<std::int64_t>(p.steps_since_checkpoint) >= every_.steps) ||
+                     (every_.seconds > 0 && since >= every_.seconds);
+    return due ? Action::kCheckpoint : Action::kContinue;
   }
+  void on_checkpoint(const creepkit::core::CheckpointInfo& info) override {
+    if (!info.jam) return;
+    write_(*info.jam);
+    last_ckpt_ = std::chrono::steady_clock::now();
+  }
+  int signal() const { return signal_; }
 
  private:
-  bool tty_;
+  creepkit::app::CheckpointEvery every_;
+  bool quiet_, tty_;
+  std::function<void(const creepkit::core::JammingCheckpoint&)> write_;
+  std::chrono::steady_clock::time_point last_ckpt_;
+  int signal_ = 0;
 };
+
+const char* cell_update_name(creepkit::core::CellUpdate u) {
+  return u == creepkit::core::CellUpdate::kAffine ? "affine" : "symmetric-gauge";
+}
+
+// The FIRE position as a checkpoint file (io::Checkpoint: the exact state, FIRE's velocities in
+// /fire/velocity, its scalars and the counters in /extra, the run's options in /options).
+void write_jam_checkpoint(const std::string& path, const creepkit::core::JammingCheckpoint& jc, const json& options) {
+  creepkit::io::Checkpoint ck;
+  ck.state = jc.state;
+  ck.options = options;
+  ck.velocity.assign(jc.fire.velocity.data(), jc.fire.velocity.data() + jc.fire.velocity.size());
+  ck.extra = {{"kind", "jam"},
+              {"iteration", jc.iteration},
+              {"cell_update", cell_update_name(jc.cell_update)},
+              {"enthalpy_initial", jc.enthalpy_initial},
+              {"neighbor_builds", jc.neighbor_builds},
+              {"fire",
+               {{"dt", jc.fire.dt},
+                {"alpha", jc.fire.alpha},
+                {"n_positive", jc.fire.n_positive},
+                {"n_restarts", jc.fire.n_restarts},
+                {"n_steps", jc.fire.n_steps}}}};
+  creepkit::io::write_checkpoint(path, ck);
+}
+
+// Reads a checkpoint written by write_jam_checkpoint and refuses one of another run (an option differs:
+// the message names it and both values).
+creepkit::core::JammingCheckpoint read_jam_checkpoint(const std::string& path, const json& options) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(path)) throw std::runtime_error(path + ": no such checkpoint (--resume needs the file a stopped run left)");
+  const creepkit::io::Checkpoint ck = creepkit::io::read_checkpoint(path);
+  if (!ck.extra.is_object() || ck.extra.value("kind", "") != "jam")
+    throw std::runtime_error(path + ": /extra: not a creepkit-jam checkpoint");
+  for (const auto& [key, value] : options.items()) {
+    if (!ck.options.contains(key) || ck.options[key] != value)
+      throw std::runtime_error(path + ": option " + key + ": the checkpoint has " +
+                               (ck.options.contains(key) ? ck.options[key].dump() : std::string("none")) +
+                               ", the command line " + value.dump() + " (resume only the same run)");
+  }
+  creepkit::core::JammingCheckpoint jc;
+  try {
+    jc.state = ck.state;
+    jc.iteration = ck.extra.at("iteration").get<std::int64_t>();
+    const std::string mode = ck.extra.at("cell_update").get<std::string>();
+    if (mode != "affine" && mode != "symmetric-gauge") throw std::runtime_error("cell_update " + mode);
+    jc.cell_update = mode == "affine" ? creepkit::core::CellUpdate::kAffine : creepkit::core::CellUpdate::kSymmetricGauge;
+    jc.enthalpy_initial = ck.extra.at("enthalpy_initial").get<double>();
+    jc.neighbor_builds = ck.extra.at("neighbor_builds").get<std::uint64_t>();
+    const json& f = ck.extra.at("fire");
+    jc.fire.dt = f.at("dt").get<double>();
+    jc.fire.alpha = f.at("alpha").get<double>();
+    jc.fire.n_positive = f.at("n_positive").get<std::int64_t>();
+    jc.fire.n_restarts = f.at("n_restarts").get<std::int64_t>();
+    jc.fire.n_steps = f.at("n_steps").get<std::int64_t>();
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": /extra: " + e.what());
+  }
+  jc.fire.velocity = Eigen::Map<const Eigen::VectorXd>(ck.velocity.data(), static_cast<Eigen::Index>(ck.velocity.size()));
+  if (jc.fire.velocity.size() != static_cast<Eigen::Index>(6 * jc.state.size() + 9))
+    throw std::runtime_error(path + ": /fire/velocity: " + std::to_string(jc.fire.velocity.size()) + " entries, expected 6 N + 9 = " +
+                             std::to_string(6 * jc.state.size() + 9));
+  for (Eigen::Index k = 0; k < jc.fire.velocity.size(); ++k)
+    if (!std::isfinite(jc.fire.velocity[k])) throw std::runtime_error(path + ": /fire/velocity: entry " + std::to_string(k) + " is not finite");
+  return jc;
+}
 
 }  // namespace
 
@@ -56,7 +156,8 @@ int main(int argc, char** argv) {
     std::int64_t n = 0;
     std::uint64_t seed = 1;
     double pressure = 0.0, phi0 = 0.3, modulus = 1.0;
-    std::string shape = "octahedron", output, summary_path;
+    std::string shape = "octahedron", output, summary_path, ckpt_every_s = "10min", ckpt_path;
+    bool resume = false;
     core::JammingParams jp;
     double fire_dt_max = 1.0;
     std::int64_t rsa_attempts = 10000000;
@@ -75,14 +176,20 @@ int main(int argc, char** argv) {
         ("skin", po::value<double>(&jp.skin)->default_value(0.3), "neighbour-list skin [d_p] (small packings need <= 0.15)")  //
         ("cell-mass", po::value<double>(&jp.cell_mass)->default_value(1.0), "FIRE mass of the cell DOFs")  //
         ("fire-dt-max", po::value<double>(&fire_dt_max)->default_value(1.0), "FIRE largest time step [sqrt(m/k_ref)], physics.md 4.2")  //
-        ("rsa-attempts", po::value<std::int64_t>(&rsa_attempts)->default_value(10000000), "RSA placement attempts per grain");
+        ("rsa-attempts", po::value<std::int64_t>(&rsa_attempts)->default_value(10000000), "RSA placement attempts per grain")  //
+        ("checkpoint-every", po::value<std::string>(&ckpt_every_s)->default_value("10min"),
+         "checkpoint interval: wall time (10min, 90s) or FIRE iterations (5000steps); also on SIGINT/SIGTERM")  //
+        ("checkpoint", po::value<std::string>(&ckpt_path), "checkpoint file (default OUTPUT.ckpt; removed once the packing is written)")  //
+        ("resume", po::bool_switch(&resume), "continue from the checkpoint, bit for bit; refuses changed options");
     app::add_common_options(desc, common);
     po::variables_map vm;
     po::positional_options_description pos;
-    if (!app::parse_command_line(argc, argv, app, app + " --n N --pressure P --seed S -o PACKING.h5 [--summary FILE.json]",
+    if (!app::parse_command_line(argc, argv, app, app + " --n N --pressure P --seed S -o PACKING.h5 [--summary FILE.json] [--resume]",
                                  desc, pos, vm, common))
       return 0;
     app::apply_threads(common.threads);
+    const app::CheckpointEvery ckpt_every = app::parse_checkpoint_every(ckpt_every_s);
+    if (ckpt_path.empty()) ckpt_path = output + ".ckpt";
     jp.pressure = pressure;
     jp.fire.dt_max = fire_dt_max * core::JammingParams::default_fire().dt_max;  // default_fire(): 1 sqrt(m/k_ref)
     jp.fire.dt_init = std::min(jp.fire.dt_init, jp.fire.dt_max);
@@ -97,14 +204,38 @@ int main(int argc, char** argv) {
     protocol.rsa_attempts = rsa_attempts;
     protocol.jamming = jp;
     const core::ContactModel& model = protocol.model;
+    // The options that define the run (a resume must match them exactly; --threads does not change it).
+    const json run_options = {{"n", n},
+                              {"pressure", pressure},
+                              {"seed", seed},
+                              {"shape", shape},
+                              {"modulus", modulus},
+                              {"phi0", phi0},
+                              {"tolerance", jp.tolerance},
+                              {"max_iterations", jp.max_iterations},
+                              {"skin", jp.skin},
+                              {"cell_mass", jp.cell_mass},
+                              {"fire_dt_max", fire_dt_max},
+                              {"rsa_attempts", rsa_attempts}};
+    std::optional<core::JammingCheckpoint> resume_point;
+    if (resume) resume_point = read_jam_checkpoint(ckpt_path, run_options);
     const auto t0 = std::chrono::steady_clock::now();
     const bool tty = ::isatty(2) && !common.quiet;
     protocol.progress_every = tty ? 200 : 5000;
-    JamProgress progress(tty);
-    std::vector<core::Observer*> observers;
-    if (!common.quiet) observers.push_back(&progress);
+    JamControl control(ckpt_every, common.quiet, tty,
+                       [&](const core::JammingCheckpoint& jc) { write_jam_checkpoint(ckpt_path, jc, run_options); });
+    core::Observer* const observers[] = {&control};
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
     core::OverdampedBackend backend;
-    const core::JamResult jr = backend.jam(protocol, observers);
+    const core::JamResult jr = backend.jam(protocol, resume_point ? &*resume_point : nullptr, observers);
+    if (!jr.completed) {
+      const int sig = control.signal();
+      if (!common.quiet)
+        std::fprintf(stderr, "%s%s: signal %d: checkpoint written to %s at FIRE iteration %lld; resume with --resume\n",
+                     tty ? "\n" : "", app.c_str(), sig, ckpt_path.c_str(), static_cast<long long>(jr.report.iterations));
+      return 128 + sig;
+    }
     if (tty) std::fprintf(stderr, "\n");
     const core::State& state = jr.state;
     const core::Evaluation& ev = jr.evaluation;
@@ -138,6 +269,7 @@ int main(int argc, char** argv) {
                     {"phi0", phi0},
                     {"shape", shape},
                     {"wall_seconds", wall}};
+    if (resume_point) summary["resumed_at_iteration"] = resume_point->iteration;  // wall_seconds: since then
     json params = io::model_parameters(model, pressure, {{"seed", seed}, {"skin", jp.skin}, {"jamming", summary}});
     io::write_packing(output, state, ev, params, app::command_line(argc, argv));
     const std::string text = summary.dump(2);
@@ -151,6 +283,8 @@ int main(int argc, char** argv) {
       f.commit();
     }
     std::cout << text << "\n";
+    std::error_code ec;
+    std::filesystem::remove(ckpt_path, ec);  // the packing supersedes it
     return 0;
   });
 }

@@ -25,30 +25,76 @@ double type_count(const ContactStatistics& cs, ContactType t) {
 
 }  // namespace
 
-JamResult OverdampedBackend::jam(const JamProtocol& protocol, std::span<Observer* const> observers) {
+JamResult OverdampedBackend::jam(const JamProtocol& protocol, const JammingCheckpoint* resume,
+                                 std::span<Observer* const> observers) {
   protocol.validate();
-  RsaParams rp;
-  rp.n = protocol.n;
-  rp.phi = protocol.phi0;
-  rp.seed = protocol.seed;
-  rp.max_attempts = protocol.rsa_attempts;
   JamResult r;
-  r.state = random_sequential_addition(protocol.model.shapes[0], rp);
+  if (resume) {
+    if (static_cast<std::int64_t>(resume->state.size()) != protocol.n)
+      throw std::invalid_argument("jam: resume point has " + std::to_string(resume->state.size()) + " grains, the protocol " +
+                                  std::to_string(protocol.n));
+    r.state = resume->state;
+  } else {
+    RsaParams rp;
+    rp.n = protocol.n;
+    rp.phi = protocol.phi0;
+    rp.seed = protocol.seed;
+    rp.max_attempts = protocol.rsa_attempts;
+    r.state = random_sequential_addition(protocol.model.shapes[0], rp);
+  }
   RunInfo info;
   info.stage = RunStage::kJam;
   info.n_grains = protocol.n;
   info.jam = &protocol;
   info.start_cell = r.state.cell;
+  info.resumed = resume != nullptr;
+  info.start_step = resume ? static_cast<std::uint64_t>(resume->iteration) : 0;
   for (Observer* o : observers) o->on_start(info);
-  auto progress = [&](const JammingProgress& g) {
+  const std::int64_t every = protocol.progress_every;
+  std::int64_t last_checkpoint = resume ? resume->iteration : 0;
+  auto progress_of = [&](const JammingProgress& g, bool report) {
     Progress p;
     p.stage = RunStage::kJam;
     p.state = &r.state;
     p.step = static_cast<std::uint64_t>(g.iteration);
+    p.steps_since_checkpoint = static_cast<std::uint64_t>(g.iteration - last_checkpoint);
     p.jamming = g;
-    (void)strongest(observers, p);  // a jamming run has no checkpoints: requests are ignored
+    p.report = report;
+    return p;
   };
-  r.report = core::jam(r.state, protocol.model, protocol.jamming, progress, protocol.progress_every);
+  JammingHooks hooks;
+  hooks.resume = resume;
+  hooks.progress_every = every;
+  hooks.control = [&](const JammingProgress& g) {
+    const Action a = strongest(observers, progress_of(g, g.iteration % every == 0));
+    return a == Action::kCheckpointAndStop ? JammingRequest::kCheckpointAndStop
+           : a == Action::kCheckpoint      ? JammingRequest::kCheckpoint
+                                           : JammingRequest::kContinue;
+  };
+  hooks.checkpoint = [&](const JammingCheckpoint& ck) {
+    CheckpointInfo ci;
+    ci.jam = &ck;
+    for (Observer* o : observers) o->on_checkpoint(ci);
+    last_checkpoint = ck.iteration;
+  };
+  r.report = core::jam(r.state, protocol.model, protocol.jamming, hooks);
+  if (r.report.stopped) {
+    r.completed = false;
+    RunSummary sum;
+    sum.stage = RunStage::kJam;
+    sum.completed = false;
+    sum.step = static_cast<std::uint64_t>(r.report.iterations);
+    for (Observer* o : observers) o->on_finish(sum);
+    return r;
+  }
+  {  // the converged iteration's progress line
+    double vgrains = 0.0;
+    for (std::size_t i = 0; i < r.state.size(); ++i)
+      vgrains += protocol.model.shapes[static_cast<std::size_t>(r.state.species_of(i))].volume();
+    const JammingProgress g{r.report.iterations, r.report.enthalpy_final, vgrains / r.state.cell.volume(),
+                            r.report.residuals};
+    (void)strongest(observers, progress_of(g, true));  // no step follows: requests are moot
+  }
   EvaluationOptions eo;
   r.evaluation = evaluate_configuration(r.state, protocol.model, eo);
   r.contacts = contact_statistics(r.evaluation);

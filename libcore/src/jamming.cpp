@@ -95,8 +95,16 @@ JammingResiduals jamming_residuals(const Evaluation& ev, double P) {
 
 JammingReport jam(State& x, const ContactModel& m, const JammingParams& p,
                   const std::function<void(const JammingProgress&)>& progress, std::int64_t progress_every) {
+  JammingHooks hooks;
+  hooks.progress = progress;
+  hooks.progress_every = progress_every;
+  return jam(x, m, p, hooks);
+}
+
+JammingReport jam(State& x, const ContactModel& m, const JammingParams& p, const JammingHooks& hooks) {
   p.validate();
   m.validate();
+  if (hooks.resume) x = hooks.resume->state;
   x.validate(static_cast<std::int32_t>(m.shapes.size()));
   NeighborList nl(m.interaction_range(), p.skin);
   Evaluation ev;
@@ -110,6 +118,7 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p,
   inv_mass.tail<9>().setConstant(1.0 / p.cell_mass);
   FireState fire = make_fire_state(6 * n + 9, p.fire);
   const double vgrains = grain_volume_sum(x, m);
+  const std::int64_t progress_every = std::max<std::int64_t>(1, hooks.progress_every);
   Eigen::VectorXd f;
   JammingReport rep;
   auto evaluate = [&]() {
@@ -117,13 +126,31 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p,
     evaluate_configuration(x, m, nl, ev, ws, eo);
     check_evaluation_finite(ev, x);
   };
-  evaluate();
-  rep.enthalpy_initial = ev.energy + p.pressure * x.cell.volume();
   // FIRE until converged. With the affine cell update h leaves the symmetric gauge; once converged the
   // packing is rotated rigidly back into it. The residuals are re-checked there (the max-entry stress
   // residual is not rotation invariant), and FIRE continues in the symmetric gauge if they grew.
   CellUpdate mode = p.cell_update;
-  for (std::int64_t it = 0;; ++it) {
+  std::int64_t it0 = 0;
+  std::uint64_t builds0 = 0;
+  if (hooks.resume) {
+    const JammingCheckpoint& ck = *hooks.resume;
+    if (ck.fire.velocity.size() != 6 * n + 9)
+      throw std::invalid_argument("jamming: resume point has " + std::to_string(ck.fire.velocity.size()) +
+                                  " FIRE degrees of freedom, expected 6 N + 9 = " + std::to_string(6 * n + 9));
+    if (ck.iteration < 0 || ck.iteration > p.max_iterations)
+      throw std::invalid_argument("jamming: resume point iteration " + std::to_string(ck.iteration) +
+                                  " is outside [0, max_iterations = " + std::to_string(p.max_iterations) + "]");
+    fire = ck.fire;
+    mode = ck.cell_update;
+    it0 = ck.iteration;
+    builds0 = ck.neighbor_builds;
+    rep.enthalpy_initial = ck.enthalpy_initial;
+    evaluate();
+  } else {
+    evaluate();
+    rep.enthalpy_initial = ev.energy + p.pressure * x.cell.volume();
+  }
+  for (std::int64_t it = it0;; ++it) {
     JammingResiduals res = jamming_residuals(ev, p.pressure);
     bool done = res.max() < p.tolerance;
     if (done && !x.cell.is_symmetric_gauge(0.0)) {
@@ -133,8 +160,8 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p,
       done = res.max() < p.tolerance;
       mode = CellUpdate::kSymmetricGauge;
     }
-    if (progress && (done || it % std::max<std::int64_t>(1, progress_every) == 0))
-      progress({it, ev.energy + p.pressure * x.cell.volume(), vgrains / x.cell.volume(), res});
+    const JammingProgress now{it, ev.energy + p.pressure * x.cell.volume(), vgrains / x.cell.volume(), res};
+    if (hooks.progress && (done || it % progress_every == 0)) hooks.progress(now);
     if (done) {
       rep.converged = true;
       rep.iterations = it;
@@ -145,6 +172,16 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p,
       throw std::runtime_error("jamming did not converge in " + std::to_string(p.max_iterations) +
                                " FIRE iterations: residuals force " + num(res.force) + ", moment " + num(res.moment) +
                                ", stress " + num(res.stress) + " (relative to P; tolerance " + num(p.tolerance) + ")");
+    const JammingRequest req = hooks.control ? hooks.control(now) : JammingRequest::kContinue;
+    if (req != JammingRequest::kContinue && hooks.checkpoint) {
+      hooks.checkpoint(JammingCheckpoint{x, fire, mode, it, rep.enthalpy_initial, builds0 + nl.n_builds()});
+    }
+    if (req == JammingRequest::kCheckpointAndStop) {
+      rep.stopped = true;
+      rep.iterations = it;
+      rep.residuals = res;
+      break;
+    }
     scaled_force(x, ev, m, p.pressure, f);
     const Eigen::VectorXd dx = fire_iteration(fire, f, inv_mass, p.fire);
     apply_displacement(x, m, dx, mode);
@@ -153,7 +190,7 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p,
   }
   rep.enthalpy_final = ev.energy + p.pressure * x.cell.volume();
   rep.fire_restarts = fire.n_restarts;
-  rep.neighbor_builds = nl.n_builds();
+  rep.neighbor_builds = builds0 + nl.n_builds();
   return rep;
 }
 

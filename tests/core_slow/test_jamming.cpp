@@ -87,3 +87,71 @@ TEST(Jamming, FailsLoudlyAtTheStepCap) {
   EXPECT_THAT([&] { jam(x, m, jp); },
               ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("did not converge in 50 FIRE iterations")));
 }
+
+// A checkpoint taken at the start of an iteration and resumed (on another thread count, from a copy of the
+// checkpoint) gives the packing of the uninterrupted run bit for bit, with the same iteration count, FIRE
+// restarts and enthalpies; a checkpoint-and-stop request returns a stopped, unconverged report at that
+// iteration; taking a checkpoint does not perturb the run.
+TEST(Jamming, ResumingFromACheckpointContinuesBitForBit) {
+  const ContactModel m = ContactModel::octahedra();
+  RsaParams rp;
+  rp.n = 64;
+  rp.seed = 3;
+  JammingParams jp;
+  jp.pressure = 1e-3;
+  jp.skin = 0.1;
+  const State start = random_sequential_addition(m.shapes[0], rp);
+  omp_set_num_threads(1);
+  State ref = start;
+  const JammingReport rref = jam(ref, m, jp);
+  ASSERT_TRUE(rref.converged);
+  ASSERT_GT(rref.iterations, 1000);
+
+  // Checkpoints at iterations 300 (continue) and 700 (stop).
+  std::vector<JammingCheckpoint> taken;
+  JammingHooks hooks;
+  hooks.control = [](const JammingProgress& g) {
+    return g.iteration == 300   ? JammingRequest::kCheckpoint
+           : g.iteration == 700 ? JammingRequest::kCheckpointAndStop
+                                : JammingRequest::kContinue;
+  };
+  hooks.checkpoint = [&](const JammingCheckpoint& ck) { taken.push_back(ck); };
+  State x = start;
+  const JammingReport stopped = jam(x, m, jp, hooks);
+  EXPECT_TRUE(stopped.stopped);
+  EXPECT_FALSE(stopped.converged);
+  EXPECT_EQ(stopped.iterations, 700);
+  ASSERT_EQ(taken.size(), 2u);
+  EXPECT_EQ(taken[0].iteration, 300);
+  EXPECT_EQ(taken[1].iteration, 700);
+  EXPECT_EQ(taken[1].state.step, 700u);
+  EXPECT_TRUE(taken[1].state == x);  // the configuration the stopped run ends in
+  EXPECT_EQ(taken[1].enthalpy_initial, rref.enthalpy_initial);
+
+  for (std::size_t k = 0; k < taken.size(); ++k) {
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      const JammingCheckpoint copy = taken[k];
+      JammingHooks resume;
+      resume.resume = &copy;
+      State y;  // overwritten by the checkpoint's state
+      const JammingReport r = jam(y, m, jp, resume);
+      EXPECT_TRUE(r.converged) << k << " " << threads;
+      EXPECT_TRUE(y == ref) << "checkpoint " << k << ", " << threads << " threads";
+      EXPECT_EQ(y.cell.h(), ref.cell.h());
+      EXPECT_EQ(r.iterations, rref.iterations);
+      EXPECT_EQ(r.fire_restarts, rref.fire_restarts);
+      EXPECT_EQ(r.enthalpy_initial, rref.enthalpy_initial);
+      EXPECT_EQ(r.enthalpy_final, rref.enthalpy_final);
+    }
+  }
+  omp_set_num_threads(1);
+
+  JammingCheckpoint bad = taken[0];
+  bad.fire.velocity.conservativeResize(10);
+  JammingHooks wrong;
+  wrong.resume = &bad;
+  State z;
+  EXPECT_THAT([&] { jam(z, m, jp, wrong); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("FIRE degrees of freedom")));
+}

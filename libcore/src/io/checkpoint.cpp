@@ -50,6 +50,7 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& ck) {
     std::vector<std::int64_t> sp(ck.state.species.begin(), ck.state.species.end());
     f.write_vector("/state/species", sp);
   }
+  if (!ck.velocity.empty()) f.write_vector("/fire/velocity", ck.velocity);
   f.write_json("/options", ck.options);
   f.write_json("/extra", ck.extra);
   f.close();
@@ -97,6 +98,11 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
       throw std::runtime_error(path.string() + ": /state/species: " + std::to_string(sp.size()) + " entries for " +
                                std::to_string(n) + " grains");
     ck.state.species.assign(sp.data.begin(), sp.data.end());
+  }
+  if (has_object(path, "/fire/velocity")) {
+    const auto v = read_double_dataset(path, "/fire/velocity");
+    if (v.dims.size() != 1) throw std::runtime_error(path.string() + ": /fire/velocity: expected a 1-d dataset");
+    ck.velocity = v.data;
   }
   ck.options = nlohmann::json::parse(read_string_dataset(path, "/options"));
   ck.extra = nlohmann::json::parse(read_string_dataset(path, "/extra"));

@@ -146,7 +146,7 @@ struct RunInfo {
   double start_time = 0.0;               ///< [t_0]
 };
 
-/// Handed to Observer::on_progress after every step (creep) or every progress_every iterations (jam).
+/// Handed to Observer::on_progress after every step (creep) or FIRE iteration (jam).
 struct Progress {
   RunStage stage = RunStage::kCreep;
   const State* state = nullptr;          ///< the current state (valid during the call only)
@@ -154,8 +154,11 @@ struct Progress {
   std::uint64_t step = 0;                ///< creep step / FIRE iteration
   double time = 0.0;                     ///< [t_0] (creep)
   double duration = 0.0;                 ///< [t_0] (creep)
-  std::uint64_t steps_since_checkpoint = 0;  ///< creep steps since the last on_checkpoint
+  std::uint64_t steps_since_checkpoint = 0;  ///< creep steps / FIRE iterations since the last on_checkpoint
   JammingProgress jamming;               ///< jam only
+  /// jam: true every progress_every iterations and at the converged one (a progress line is due); the
+  /// other calls only give observers the chance to ask for a checkpoint. Always true for creep.
+  bool report = true;
 };
 
 /// What an observer asks the backend to do after a progress call (the strongest request wins).
@@ -168,10 +171,12 @@ struct ResumePoint {
   std::int64_t n_series = 0;   ///< MacroSamples emitted at k·observables_every so far
 };
 
-/// Handed to Observer::on_checkpoint: right after frame 0, when an observer asks, and at the end.
+/// Handed to Observer::on_checkpoint: creep right after frame 0, when an observer asks, and at the end; jam
+/// only when an observer asks (a jam's result is its packing).
 struct CheckpointInfo {
-  const ResumePoint* point = nullptr;  ///< valid during the call only
-  bool final = false;                  ///< the run has reached its duration
+  const ResumePoint* point = nullptr;        ///< creep: valid during the call only
+  const JammingCheckpoint* jam = nullptr;    ///< jam: the FIRE position, valid during the call only
+  bool final = false;                        ///< the run has reached its duration
 };
 
 /// Handed to Observer::on_finish.
@@ -205,6 +210,7 @@ struct CreepStart {
 };
 
 struct JamResult {
+  bool completed = true;        ///< false: stopped on an observer's request (state, report only)
   State state;                  ///< jammed, in the symmetric gauge
   Evaluation evaluation;        ///< of `state`, with classified contacts
   ContactStatistics contacts;
@@ -223,9 +229,16 @@ struct CreepResult {
 class SimulationBackend {
  public:
   virtual ~SimulationBackend() = default;
-  /// Jams per the protocol. Observers get on_start, on_progress, one on_frame (kind kFrameStart, the
-  /// packing with contacts) and on_finish. Throws std::runtime_error at the step cap.
-  virtual JamResult jam(const JamProtocol& protocol, std::span<Observer* const> observers) = 0;
+  /// Jams per the protocol, from the random start or from `resume` (a JammingCheckpoint of the same
+  /// protocol, taken in on_checkpoint). Observers get on_start, on_progress after every FIRE iteration
+  /// (acting on the strongest Action: a checkpoint, or a checkpoint and stop), one on_frame (kind
+  /// kFrameStart, the packing with contacts) and on_finish; a stopped run emits no frame. Throws
+  /// std::runtime_error at the step cap.
+  virtual JamResult jam(const JamProtocol& protocol, const JammingCheckpoint* resume,
+                        std::span<Observer* const> observers) = 0;
+  JamResult jam(const JamProtocol& protocol, std::span<Observer* const> observers) {
+    return jam(protocol, nullptr, observers);
+  }
   /// Creeps per the protocol from `start`. Observers get on_start; then (fresh runs) frame 0, the t = 0
   /// MacroSample if observables_every > 0 and a checkpoint; then per step on_frame/on_sample when due,
   /// on_progress (acting on the strongest Action), and finally on_checkpoint(final) and on_finish.

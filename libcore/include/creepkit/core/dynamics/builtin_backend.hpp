@@ -7,7 +7,8 @@
 // sample at k·observables_every) is shortened to land on it exactly, and the clock is then set to the
 // event time. Deterministic: every kernel is (evaluate.hpp, heun.hpp), forces do not depend on when the
 // neighbour list was rebuilt, and the stepping depends only on the state and the counters of
-// ResumePoint, so a resumed run reproduces an uninterrupted one bit for bit.
+// ResumePoint, so a resumed run reproduces an uninterrupted one bit for bit. The same holds for a jam
+// resumed from a JammingCheckpoint.
 // Checks (physics.md §5, issue 5): each evaluation throws std::domain_error naming the step, grain and
 // quantity on a non-finite force, moment or stress; the integrator throws on a non-positive-definite or
 // non-finite metric.
@@ -19,7 +20,9 @@ namespace creepkit::core {
 
 class OverdampedBackend final : public SimulationBackend {
  public:
-  JamResult jam(const JamProtocol& protocol, std::span<Observer* const> observers) override;
+  using SimulationBackend::jam;
+  JamResult jam(const JamProtocol& protocol, const JammingCheckpoint* resume,
+                std::span<Observer* const> observers) override;
   CreepResult creep(const CreepProtocol& protocol, const CreepStart& start,
                     std::span<Observer* const> observers) override;
   std::string name() const override { return "overdamped"; }

@@ -74,6 +74,36 @@ struct JammingReport {
   JammingResiduals residuals;     ///< at the final state
   std::int64_t fire_restarts = 0;
   std::uint64_t neighbor_builds = 0;
+  bool stopped = false;           ///< returned on a kCheckpointAndStop request (not converged)
+};
+
+/// The resumable position of a jamming run, taken at the start of an iteration (after the configuration
+/// was evaluated, before the FIRE step): resuming from it continues bit for bit as the uninterrupted run
+/// (the evaluation does not depend on when the neighbour list was built: per-grain sums in ascending
+/// neighbour order, fixed blocks of grains).
+struct JammingCheckpoint {
+  State state;                             ///< the configuration (its step counts the FIRE iterations)
+  FireState fire;                          ///< FIRE's velocities, Δt, α and counters
+  CellUpdate cell_update = CellUpdate::kAffine;  ///< the update in use (kSymmetricGauge after a gauge rotation)
+  std::int64_t iteration = 0;              ///< the iteration about to be taken
+  double enthalpy_initial = 0.0;           ///< H of the start configuration [Y d_p³]
+  std::uint64_t neighbor_builds = 0;       ///< neighbour-list builds so far
+};
+
+/// What the caller asks for after an iteration's residuals are known.
+enum class JammingRequest { kContinue, kCheckpoint, kCheckpointAndStop };
+
+/// Optional hooks of jam(). `control` is called once per iteration (after the residuals are known and the
+/// convergence check, so not at the converged iteration) with the progress and `report` = true every
+/// `progress_every` iterations; it may ask for a checkpoint, which is handed to `checkpoint` before the
+/// FIRE step (kCheckpointAndStop then returns with stopped = true). `resume`: continue from a checkpoint
+/// of the same run (same model, parameters and N) instead of from `state` (which is overwritten).
+struct JammingHooks {
+  std::function<void(const JammingProgress&)> progress;  ///< every progress_every iterations and at the end
+  std::int64_t progress_every = 1000;
+  std::function<JammingRequest(const JammingProgress&)> control;
+  std::function<void(const JammingCheckpoint&)> checkpoint;
+  const JammingCheckpoint* resume = nullptr;
 };
 
 /// Minimises H in place. `progress` (optional) is called every `progress_every` iterations and at the end.
@@ -82,6 +112,10 @@ struct JammingReport {
 JammingReport jam(State& state, const ContactModel& model, const JammingParams& params,
                   const std::function<void(const JammingProgress&)>& progress = {},
                   std::int64_t progress_every = 1000);
+
+/// The same with checkpoint hooks and resume (JammingHooks). Throws std::invalid_argument if the resume
+/// point does not fit (N, FIRE DOF count, iteration beyond the step cap).
+JammingReport jam(State& state, const ContactModel& model, const JammingParams& params, const JammingHooks& hooks);
 
 /// Plain steepest descent on the same scaled DOFs: x ← x + η F for `iterations` steps (η [d_p per unit
 /// scaled force]). Returns H after the last step. Used to check that a jammed state is a minimum.

@@ -1,0 +1,135 @@
+// creepkit-jam end to end on N = 64 grains: after SIGTERM (a checkpoint at the signal) and after SIGKILL
+// (the last periodic checkpoint), --resume writes the packing of the uninterrupted run bit for bit, also on
+// another thread count; a resume with a changed option or without a checkpoint is refused with a one-line
+// error; a finished run removes its checkpoint.
+#include "creepkit/io/checkpoint.hpp"
+#include "creepkit/io/result_file.hpp"
+#include "support/files.hpp"
+#include "support/h5_values.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+namespace fs = std::filesystem;
+using creepkit::test::dataset;
+
+namespace {
+
+const std::string kBin = std::string(CREEPKIT_BINARY_DIR) + "/bin/creepkit-jam";
+
+// P = 1e-4: about 5000 FIRE iterations (~1 s), long enough to be interrupted after its first checkpoint.
+std::vector<std::string> base_args(const fs::path& out) {
+  return {kBin, "--n", "64", "--pressure", "1e-4", "--seed", "3", "--skin", "0.1", "-o", out.string(), "-q"};
+}
+
+pid_t spawn(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  return pid;
+}
+
+int run(std::vector<std::string> args, const fs::path& stdout_to = {}) {
+  std::string cmd;
+  for (const auto& a : args) cmd += a + " ";
+  if (!stdout_to.empty()) cmd += "> " + stdout_to.string();
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
+}
+
+std::string run_stderr(std::vector<std::string> args, const fs::path& err, int* code) {
+  std::string cmd;
+  for (const auto& a : args) cmd += a + " ";
+  const int rc = std::system((cmd + "2> " + err.string()).c_str());
+  *code = WEXITSTATUS(rc);
+  std::ifstream in(err);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Starts a run, waits until its first checkpoint exists, then sends `sig`; returns the exit status.
+int interrupt(std::vector<std::string> args, const fs::path& ckpt, int sig) {
+  fs::remove(ckpt);
+  const pid_t pid = spawn(std::move(args));
+  if (pid <= 0) return -1;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(ckpt) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  kill(pid, sig);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+void expect_same_packing(const fs::path& a, const fs::path& b) {
+  for (const char* name : {"/particles/grains/position/value", "/particles/grains/orientation/value",
+                           "/particles/grains/image/value", "/particles/grains/box/edges/value", "/creepkit/frames/h",
+                           "/creepkit/contacts/force", "/creepkit/contacts/volume"})
+    EXPECT_EQ(dataset(a, name), dataset(b, name)) << name << ": " << a << " vs " << b;
+}
+
+}  // namespace
+
+TEST(JamApp, ResumeAfterSigtermAndSigkillWritesThePackingOfTheUninterruptedRun) {
+  const fs::path d = creepkit::test::scratch_dir("jam");
+  ASSERT_EQ(run(base_args(d / "ref.h5"), d / "ref.json"), 0);
+  EXPECT_FALSE(fs::exists(d / "ref.h5.ckpt"));  // a finished run leaves no checkpoint
+  for (int sig : {SIGTERM, SIGKILL}) {
+    const fs::path out = d / ("run" + std::to_string(sig) + ".h5");
+    const fs::path ckpt = fs::path(out.string() + ".ckpt");
+    auto args = base_args(out);
+    args.insert(args.end(), {"--checkpoint-every", "200steps", "--threads", "1"});
+    const int status = interrupt(args, ckpt, sig);
+    EXPECT_EQ(status, 128 + sig) << "signal " << sig;
+    ASSERT_TRUE(fs::exists(ckpt)) << "signal " << sig;
+    EXPECT_FALSE(fs::exists(out));
+    const creepkit::io::Checkpoint ck = creepkit::io::read_checkpoint(ckpt);
+    EXPECT_EQ(ck.extra.at("kind").get<std::string>(), "jam");
+    EXPECT_EQ(ck.velocity.size(), 6u * 64u + 9u);
+    EXPECT_GT(ck.extra.at("iteration").get<std::int64_t>(), 0);
+    args.back() = "2";  // resume on another thread count
+    args.push_back("--resume");
+    ASSERT_EQ(run(args, d / "resumed.json"), 0) << "signal " << sig;
+    expect_same_packing(d / "ref.h5", out);
+    EXPECT_FALSE(fs::exists(ckpt));
+  }
+}
+
+TEST(JamApp, ResumeRefusesChangedOptionsAndAMissingCheckpoint) {
+  const fs::path d = creepkit::test::scratch_dir("jam");
+  const fs::path out = d / "o.h5";
+  auto args = base_args(out);
+  args.insert(args.end(), {"--checkpoint-every", "200steps"});
+  ASSERT_EQ(interrupt(args, fs::path(out.string() + ".ckpt"), SIGTERM), 128 + SIGTERM);
+  auto changed = base_args(out);
+  changed[4] = "2e-4";  // --pressure
+  changed.push_back("--resume");
+  int code = 0;
+  std::string msg = run_stderr(changed, d / "err.txt", &code);
+  EXPECT_EQ(code, 1);
+  EXPECT_THAT(msg, ::testing::HasSubstr("option pressure"));
+  EXPECT_EQ(std::count(msg.begin(), msg.end(), '\n'), 1) << msg;
+  auto missing = base_args(d / "never.h5");
+  missing.push_back("--resume");
+  msg = run_stderr(missing, d / "err2.txt", &code);
+  EXPECT_EQ(code, 1);
+  EXPECT_THAT(msg, ::testing::HasSubstr("never.h5.ckpt: no such checkpoint"));
+}
