@@ -6,8 +6,9 @@
 //   * every output exists, trajectories (H5MD) with their `complete` flag = 1 (docs/file-format.md),
 //   * and no output is older than any input (file modification times).
 // A creep step whose trajectory exists but is incomplete, whose checkpoint exists, and whose start stamp
-// (STEP.started.json) records the same command is resumed (creepkit-creep --resume). Anything else runs
-// from scratch. Header-only so the unit tests (tests/apps) can use it.
+// (STEP.started.json) records the same command is resumed (creepkit-creep --resume). A jam step writes its
+// packing only at the end, so there the checkpoint and the start stamp suffice (creepkit-jam --resume).
+// Anything else runs from scratch. Header-only so the unit tests (tests/apps) can use it.
 #include "creepkit/io/trajectory_reader.hpp"
 
 #include <nlohmann/json.hpp>
@@ -31,8 +32,11 @@ struct StepFiles {
   std::vector<std::filesystem::path> outputs;
   std::vector<std::filesystem::path> trajectories;  ///< outputs that are H5MD trajectories (complete flag)
   std::filesystem::path stamp;                      ///< OUTDIR/state/STEP.json
-  std::filesystem::path checkpoint;                 ///< creep steps: resumable if it exists
+  std::filesystem::path checkpoint;                 ///< creep and jam steps: resumable if it exists
   std::string command;                              ///< the full command line, compared with the stamp
+  /// jam steps: the output appears only when the step finishes, so a checkpoint alone (with the start
+  /// stamp of the same command and unchanged inputs) makes the step resumable
+  bool resumable_without_output = false;
 };
 
 inline std::filesystem::path started_stamp(const std::filesystem::path& stamp) {
@@ -92,6 +96,7 @@ inline StepAction decide_step(const StepFiles& f) {
   const fs::file_time_type started = fs::last_write_time(started_stamp(f.stamp), ec);
   for (const auto& i : f.inputs)
     if (ec || fs::last_write_time(i, ec) > started || ec) return StepAction::kRun;  // an input changed meanwhile
+  if (f.resumable_without_output) return StepAction::kResume;
   for (const auto& t : f.trajectories)
     if (fs::exists(t) && !trajectory_complete(t)) return StepAction::kResume;
   return StepAction::kRun;

@@ -201,6 +201,8 @@ void Study::plan() {
         c.argv.insert(c.argv.end(), gc.jam_args.begin(), gc.jam_args.end());
         c.files.outputs = {packing, summary};
         c.files.trajectories = {packing};
+        c.files.checkpoint = fs::path(packing.string() + ".ckpt");  // creepkit-jam's default
+        c.files.resumable_without_output = true;
         c.files.stamp = opt_.outdir / "state" / (id + ".json");
         c.files.command = stamp_line(c.argv);
         c.log = opt_.outdir / "logs" / (id + ".log");
@@ -553,9 +555,9 @@ void Study::execute(std::ostream& progress) {
             if (!t->steps().empty()) steps_before[k] = static_cast<double>(t->steps().back());
           } catch (const std::exception&) {
           }
-        } else if (!c.traj.empty()) {
-          fs::remove(c.traj);
-          fs::remove(c.files.checkpoint);
+        } else {  // from scratch: no stale trajectory or checkpoint
+          if (!c.traj.empty()) fs::remove(c.traj);
+          if (!c.files.checkpoint.empty()) fs::remove(c.files.checkpoint);
         }
         fs::remove(c.files.stamp);
         write_if_changed(started_stamp(c.files.stamp),

@@ -225,6 +225,28 @@ TEST(StudySkipRule, IncompleteTrajectoryWithCheckpointAndSameCommandIsResumed) {
   EXPECT_EQ(study::decide_step(f), study::StepAction::kRun);
 }
 
+TEST(StudySkipRule, InterruptedJamWithCheckpointAndSameCommandIsResumed) {
+  const fs::path d = creepkit::test::fresh_dir("study", "resume_jam");
+  const fs::path packing = d / "seed1.h5", summary = d / "seed1.json", ckpt = d / "seed1.h5.ckpt";
+  study::StepFiles f;
+  f.outputs = {packing, summary};
+  f.trajectories = {packing};
+  f.checkpoint = ckpt;
+  f.resumable_without_output = true;
+  f.stamp = d / "state" / "jam.json";
+  f.command = "creepkit-jam --n 64 --pressure 0.0001 --seed 1 -o seed1.h5";
+  EXPECT_EQ(study::decide_step(f), study::StepAction::kRun);  // never started
+  write_file(study::started_stamp(f.stamp), R"({"command": "creepkit-jam --n 64 --pressure 0.0001 --seed 1 -o seed1.h5"})");
+  EXPECT_EQ(study::decide_step(f), study::StepAction::kRun);  // started, killed before its first checkpoint
+  write_file(ckpt, "checkpoint");
+  EXPECT_EQ(study::decide_step(f), study::StepAction::kResume);  // no packing yet: the checkpoint suffices
+  f.command = "creepkit-jam --n 64 --pressure 0.0002 --seed 1 -o seed1.h5";  // another run: start afresh
+  EXPECT_EQ(study::decide_step(f), study::StepAction::kRun);
+  f.resumable_without_output = false;  // a creep step needs its incomplete trajectory to resume
+  f.command = "creepkit-jam --n 64 --pressure 0.0001 --seed 1 -o seed1.h5";
+  EXPECT_EQ(study::decide_step(f), study::StepAction::kRun);
+}
+
 TEST(StudyConfig, PackingFilesAndSeedsTogether) {
   const fs::path d = creepkit::test::fresh_dir("study", "both");
   const fs::path a = write_file(d / "a.ini", group_text("n = 64\nseeds = 7, 8\n"));
