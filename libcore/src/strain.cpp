@@ -20,15 +20,18 @@ StrainInvariants strain_invariants(const Eigen::Matrix3d& E_in) {
 }
 
 Eigen::Matrix3d green_lagrange(const Eigen::Matrix3d& F) {
-  Eigen::Matrix3d C = F.transpose() * F;
-  return 0.5 * (C - Eigen::Matrix3d::Identity());
+  // (FᵀF − I)/2 = (D + Dᵀ + DᵀD)/2 with the displacement gradient D = F − I: no cancellation against I, so
+  // a small strain keeps its relative precision (FᵀF − I loses |log10 E| digits: 9 at E ~ 1e−7).
+  const Eigen::Matrix3d D = F - Eigen::Matrix3d::Identity();
+  return 0.5 * (D + D.transpose() + D.transpose() * D);
 }
 
 CellStrain cell_strain(const Cell& cell, const Cell& ref) {
   CellStrain r;
-  // C = h_ref⁻ᵀ g h_ref⁻¹ with g = hᵀh: gauge-independent in the current cell.
-  const Eigen::Matrix3d C = ref.h_inv().transpose() * cell.metric() * ref.h_inv();
-  const Eigen::Matrix3d E = 0.5 * (C - Eigen::Matrix3d::Identity());
+  // C − I = h_ref⁻ᵀ (g − g_ref) h_ref⁻¹ with g = hᵀh: gauge-independent in the current cell, exactly zero
+  // for the reference cell itself, and without the cancellation of C − I at small strains.
+  const Eigen::Matrix3d dg = cell.metric() - ref.metric();
+  const Eigen::Matrix3d E = 0.5 * (ref.h_inv().transpose() * dg * ref.h_inv());
   static_cast<StrainInvariants&>(r) = strain_invariants(E);
   r.F = cell.h() * ref.h_inv();
   r.volume_ratio = cell.volume() / ref.volume();

@@ -22,7 +22,8 @@ struct StrainInvariants {
 /// Invariants of a strain tensor E (symmetrised first).
 StrainInvariants strain_invariants(const Eigen::Matrix3d& E);
 
-/// Green–Lagrange strain of a deformation gradient: E = (FᵀF − I)/2.
+/// Green–Lagrange strain of a deformation gradient: E = (FᵀF − I)/2, computed as (D + Dᵀ + DᵀD)/2 with
+/// D = F − I (full relative precision at small strains).
 Eigen::Matrix3d green_lagrange(const Eigen::Matrix3d& F);
 
 struct CellStrain : StrainInvariants {
@@ -31,8 +32,9 @@ struct CellStrain : StrainInvariants {
 };
 
 /// Macroscopic strain of `cell` against the reference `ref` (physics.md §6.1): F_cell = h h_ref⁻¹,
-/// C = F_cellᵀ F_cell = h_ref⁻ᵀ g h_ref⁻¹, E = (C − I)/2. E is expressed in the reference cell's frame;
-/// it depends on the current cell only through g, so it is the same in any gauge of the current cell.
+/// C = F_cellᵀ F_cell = h_ref⁻ᵀ g h_ref⁻¹, E = (C − I)/2, computed as h_ref⁻ᵀ (g − g_ref) h_ref⁻¹ / 2
+/// (exactly 0 against itself; no cancellation at small strains). E is expressed in the reference cell's
+/// frame; it depends on the current cell only through g, so it is the same in any gauge of the current cell.
 CellStrain cell_strain(const Cell& cell, const Cell& ref);
 
 }  // namespace creepkit::core
