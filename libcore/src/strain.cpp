@@ -28,10 +28,13 @@ Eigen::Matrix3d green_lagrange(const Eigen::Matrix3d& F) {
 
 CellStrain cell_strain(const Cell& cell, const Cell& ref) {
   CellStrain r;
-  // C − I = h_ref⁻ᵀ (g − g_ref) h_ref⁻¹ with g = hᵀh: gauge-independent in the current cell, exactly zero
-  // for the reference cell itself, and without the cancellation of C − I at small strains.
-  const Eigen::Matrix3d dg = cell.metric() - ref.metric();
-  const Eigen::Matrix3d E = 0.5 * (ref.h_inv().transpose() * dg * ref.h_inv());
+  // E = (FᵀF − I)/2 with F = h h_ref⁻¹, i.e. h_ref⁻ᵀ (g − g_ref) h_ref⁻¹ / 2: it depends on the current cell
+  // only through g = hᵀh. Computed from the displacement gradient D = F − I = (h − h_ref) h_ref⁻¹ as
+  // (D + Dᵀ + DᵀD)/2: exactly zero for the reference cell itself, and a small strain keeps its relative
+  // precision when both cells are in the same gauge (the dynamics keep the symmetric one); g − g_ref would
+  // inherit the rounding of g itself (relative 1e−16 of g, i.e. 1e−8 of a strain of 1e−8).
+  const Eigen::Matrix3d D = (cell.h() - ref.h()) * ref.h_inv();
+  const Eigen::Matrix3d E = 0.5 * (D + D.transpose() + D.transpose() * D);
   static_cast<StrainInvariants&>(r) = strain_invariants(E);
   r.F = cell.h() * ref.h_inv();
   r.volume_ratio = cell.volume() / ref.volume();

@@ -331,6 +331,32 @@ TEST(CellStrain, IndependentOfGaugeAndZeroForRigidRotation) {
   EXPECT_LT(creepkit::core::cell_strain(rot, ref).gamma, 1e-14);
 }
 
+// Strains of 1e−9 (the creep strains of the paper are 1e−7 … 1e−4): F = I + D with entries k·2⁻³⁰ and a
+// cell of edge 16 are exact in double, and (FᵀF − I)/2 is exact in long double (64-bit mantissa), so the
+// reference is the exact strain. C − I in double would keep only ~7 of its digits here.
+TEST(CellStrain, SmallStrainsKeepTheirRelativePrecisionAndTheReferenceGivesExactZero) {
+  const Cell ref = Cell::from_h(Matrix3d::Identity() * 16.0);
+  const auto self = creepkit::core::cell_strain(ref, ref);
+  EXPECT_TRUE(self.E.isZero(0.0));
+  EXPECT_EQ(self.gamma, 0.0);
+  EXPECT_EQ(self.eps_v, 0.0);
+  const double u = std::ldexp(1.0, -30);
+  Matrix3d D;
+  D << -3 * u, 1 * u, 0, 2 * u, 5 * u, -1 * u, 0, -4 * u, 7 * u;
+  const Matrix3d F = Matrix3d::Identity() + D;
+  using Ld = Eigen::Matrix<long double, 3, 3>;
+  const Ld Fl = F.cast<long double>();
+  const Ld El = 0.5L * (Fl.transpose() * Fl - Ld::Identity());
+  const Matrix3d E_exact = El.cast<double>();
+  const Matrix3d Eg = creepkit::core::green_lagrange(F);
+  const Matrix3d Ec = creepkit::core::cell_strain(Cell::from_h(F * ref.h()), ref).E;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      EXPECT_NEAR(Eg(a, b), E_exact(a, b), 1e-15 * std::abs(E_exact(a, b)) + 1e-30) << a << b;
+      EXPECT_NEAR(Ec(a, b), E_exact(a, b), 1e-14 * E_exact.norm()) << a << b;
+    }
+}
+
 TEST(CellErrors, RejectsBadInputWithMessageNamingTheValue) {
   Matrix3d h = Matrix3d::Identity();
   h(1, 2) = std::numeric_limits<double>::quiet_NaN();

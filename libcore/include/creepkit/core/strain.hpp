@@ -32,9 +32,10 @@ struct CellStrain : StrainInvariants {
 };
 
 /// Macroscopic strain of `cell` against the reference `ref` (physics.md §6.1): F_cell = h h_ref⁻¹,
-/// C = F_cellᵀ F_cell = h_ref⁻ᵀ g h_ref⁻¹, E = (C − I)/2, computed as h_ref⁻ᵀ (g − g_ref) h_ref⁻¹ / 2
-/// (exactly 0 against itself; no cancellation at small strains). E is expressed in the reference cell's
-/// frame; it depends on the current cell only through g, so it is the same in any gauge of the current cell.
+/// C = F_cellᵀ F_cell = h_ref⁻ᵀ g h_ref⁻¹, E = (C − I)/2, computed from D = F_cell − I = (h − h_ref) h_ref⁻¹
+/// as (D + Dᵀ + DᵀD)/2: exactly 0 against itself, and full relative precision at small strains when both
+/// cells are in the same gauge. E is expressed in the reference cell's frame; it depends on the current
+/// cell only through g, so it is the same in any gauge of the current cell (to round-off).
 CellStrain cell_strain(const Cell& cell, const Cell& ref);
 
 }  // namespace creepkit::core
