@@ -266,7 +266,7 @@ CreepResult OverdampedBackend::creep(const CreepProtocol& p, const CreepStart& s
   std::uint64_t steps_since_checkpoint = 0;
   while (next_frame < static_cast<std::int64_t>(frames.size())) {
     const double t_frame = frames[static_cast<std::size_t>(next_frame)].time;
-    const double t_series = p.observables_every > 0.0 ? static_cast<double>(n_series) * p.observables_every
+    const double t_series = p.observables_every > 0.0 ? decimal_multiple(n_series, p.observables_every)
                                                       : std::numeric_limits<double>::infinity();
     const double t_event = std::min(t_frame, t_series);
     double h = dt;

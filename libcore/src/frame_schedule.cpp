@@ -3,6 +3,7 @@
 #include "creepkit/core/format.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
@@ -25,7 +26,7 @@ std::vector<FrameEvent> frame_schedule(const FrameScheduleSpec& spec) {
     }
   if (spec.every > 0.0)
     for (std::int64_t k = 1;; ++k) {
-      const double t = static_cast<double>(k) * spec.every;
+      const double t = decimal_multiple(k, spec.every);
       if (t > bound) break;
       ev.push_back({t, kFrameUniform});
     }
@@ -42,6 +43,45 @@ std::vector<FrameEvent> frame_schedule(const FrameScheduleSpec& spec) {
       merged.push_back(e);
   }
   return merged;
+}
+
+double decimal_multiple(std::int64_t k, double x) {
+  const double plain = static_cast<double>(k) * x;
+  if (!std::isfinite(x) || x == 0.0) return plain;
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, std::abs(x));  // shortest round-trip form
+  if (res.ec != std::errc()) return plain;
+  // digits [. digits] [e ±exp]: x = m · 10^p with the integer m of all digits
+  std::int64_t m = 0;
+  int p = 0;
+  bool after_point = false;
+  const char* c = buf;
+  for (; c != res.ptr && *c != 'e'; ++c) {
+    if (*c == '.') {
+      after_point = true;
+      continue;
+    }
+    if (m > (std::int64_t{1} << 53) / 10) return plain;
+    m = 10 * m + (*c - '0');
+    if (after_point) --p;
+  }
+  if (c != res.ptr) {  // exponent
+    int e = 0;
+    const auto er = std::from_chars(c + 1 + (c[1] == '+' ? 1 : 0), res.ptr, e);
+    if (er.ec != std::errc()) return plain;
+    p += e;
+  }
+  constexpr std::int64_t kExact = std::int64_t{1} << 53;
+  const std::int64_t ak = k < 0 ? -k : k;
+  if (m == 0 || ak > kExact / m) return plain;
+  const double sign = (k < 0) != (x < 0) ? -1.0 : 1.0;
+  const double km = sign * static_cast<double>(ak * m);  // exact: |k m| < 2⁵³
+  // Powers of ten up to 10²² are exact doubles, so one multiplication or division rounds once: the result
+  // is the double nearest to k·m·10^p.
+  static constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                        1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  if (p >= 0) return p <= 22 ? km * kPow10[p] : plain;
+  return -p <= 22 ? km / kPow10[-p] : plain;
 }
 
 }  // namespace creepkit::core

@@ -8,6 +8,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <random>
+#include <string>
+
 #include <omp.h>
 
 #include <cmath>
@@ -66,6 +70,35 @@ TEST(FrameSchedule, TwentyPerDecadeGiveTwentyFramesPerDecade) {
   ASSERT_EQ(f.size(), 61u);  // 1 … 1000 inclusive: 3 decades × 20 + 1
   for (std::size_t k = 1; k < f.size(); ++k) EXPECT_NEAR(f[k].time / f[k - 1].time, std::pow(10.0, 0.05), 1e-12) << k;
   EXPECT_NEAR(f.back().time, 1000.0, 1e-9);
+}
+
+// Uniform times are the decimals the user wrote: k·Δt as the double nearest to the decimal product. The
+// independent answer: strtod of the decimal k·m e p written out as text (correctly rounded by the C library).
+TEST(FrameSchedule, UniformTimesAreTheNearestDoublesToTheDecimalMultiples) {
+  EXPECT_EQ(decimal_multiple(13271, 0.1), 1327.1);
+  EXPECT_NE(13271 * 0.1, 1327.1);  // what the plain product gives
+  EXPECT_EQ(decimal_multiple(3, 0.1), 0.3);
+  EXPECT_EQ(decimal_multiple(7, 2.5e-5), 1.75e-4);
+  EXPECT_EQ(decimal_multiple(0, 0.1), 0.0);
+  EXPECT_EQ(decimal_multiple(5, 0.25), 1.25);
+  EXPECT_EQ(decimal_multiple(12, 1e20), 1.2e21);
+  EXPECT_EQ(decimal_multiple(4, 1.0 / 3.0), 4 * (1.0 / 3.0));  // 17 digits: k·m beyond 2⁵³, the plain product
+  std::mt19937_64 rng(12);
+  for (int it = 0; it < 2000; ++it) {
+    const std::int64_t m = 1 + static_cast<std::int64_t>(rng() % 99999);  // up to 5 significant digits
+    const int p = -9 + static_cast<int>(rng() % 12);
+    const std::int64_t k = 1 + static_cast<std::int64_t>(rng() % 1000000);
+    const double x = std::strtod((std::to_string(m) + "e" + std::to_string(p)).c_str(), nullptr);
+    const double expect = std::strtod((std::to_string(k * m) + "e" + std::to_string(p)).c_str(), nullptr);
+    EXPECT_EQ(decimal_multiple(k, x), expect) << k << " x " << m << "e" << p;
+  }
+  FrameScheduleSpec s;
+  s.duration = 2000.0;
+  s.every = 0.1;
+  const std::vector<FrameEvent> ev = frame_schedule(s);
+  ASSERT_EQ(ev.size(), 20000u);
+  EXPECT_EQ(ev[13270].time, 1327.1);
+  EXPECT_EQ(ev[2].time, 0.3);
 }
 
 TEST(FrameSchedule, RejectsANonPositiveDuration) {
@@ -228,10 +261,12 @@ TEST(OverdampedBackendCreep, EmitsFramesAtTheScheduleAndSamplesOnTheirGridInOrde
     EXPECT_NEAR(fr[k].time, t[k], 1e-14) << k;
     EXPECT_EQ(fr[k].kind, kinds[k]) << k;
   }
-  // Dense samples at k·0.7 exactly (k = 0..4), each after the frame of the same step if any.
+  // Dense samples at the decimals k·0.7 exactly (k = 0..4; 2.1, not 3 × 0.7 = 2.0999999999999996), each
+  // after the frame of the same step if any.
   const std::vector<Event> sm = only(rec.events, "sample");
   ASSERT_EQ(sm.size(), 5u);
-  for (std::size_t k = 0; k < sm.size(); ++k) EXPECT_EQ(sm[k].time, static_cast<double>(k) * 0.7) << k;
+  const std::vector<double> ts = {0.0, 0.7, 1.4, 2.1, 2.8};
+  for (std::size_t k = 0; k < sm.size(); ++k) EXPECT_EQ(sm[k].time, ts[k]) << k;
   // Order: start, frame 0, sample 0, checkpoint (not final), …, checkpoint (final), finish (completed).
   ASSERT_GE(rec.events.size(), 4u);
   EXPECT_EQ(rec.events[0].what, "start");

@@ -30,8 +30,14 @@ struct FrameScheduleSpec {
 };
 
 /// The frames of a run in increasing time: t_log·10^(k/K) (k = 0, 1, … while ≤ T(1+1e−12)), k·Δt_S
-/// (k ≥ 1, same bound), the requested times in (0, T], and T itself (always last). Throws
-/// std::invalid_argument if duration is not > 0 and finite, or if a spacing is not finite.
+/// (k ≥ 1, same bound, as decimal_multiple(k, Δt_S)), the requested times in (0, T], and T itself (always
+/// last). Throws std::invalid_argument if duration is not > 0 and finite, or if a spacing is not finite.
 std::vector<FrameEvent> frame_schedule(const FrameScheduleSpec& spec);
+
+/// k·x with x taken as the shortest decimal that reads back as x (0.1 as 1/10, 2.5e−05 as 25/10⁶): the
+/// double nearest to that decimal times k, so that uniform times are the decimals a user wrote
+/// (13271 × 0.1 gives 1327.1, where the product of doubles gives 1327.1000000000001). The plain product
+/// k·x when the decimal's integers do not stay below 2⁵³ or its power of ten is beyond 10²².
+double decimal_multiple(std::int64_t k, double x);
 
 }  // namespace creepkit::core
