@@ -89,7 +89,7 @@ if(TARGET creepkit-creep)
                    $<TARGET_FILE:creepkit-creep> ${CMAKE_CURRENT_SOURCE_DIR}/data/packings/oct_n64_p1e-3_s3.h5
                    ${CMAKE_CURRENT_BINARY_DIR}/io_python_killed)
   # COST: ctest starts the most costly tests first. A fresh clone has no timing history, so without it
-  # the longest tests (this one 20 s, python_plots 46 s) start last and run alone at the end.
+  # the longest tests (this one 20 s, python_plots 40 s) start last and run alone at the end.
   set_tests_properties(io_python_killed_creep_run_stays_readable PROPERTIES LABELS python TIMEOUT 300 COST 20
                        ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
 endif()
@@ -97,5 +97,5 @@ endif()
 
 # --- figure scripts: every scripts/plots/fig*.py on synthetic inputs in the documented layouts ---
 add_test(NAME python_plots COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plots.py)
-set_tests_properties(python_plots PROPERTIES LABELS python TIMEOUT 600 COST 46
+set_tests_properties(python_plots PROPERTIES LABELS python TIMEOUT 600 COST 40
                      ENVIRONMENT "MPLBACKEND=Agg;HDF5_USE_FILE_LOCKING=FALSE")

@@ -21,12 +21,37 @@ import sys
 # the scripts only read.
 os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
 
-import matplotlib  # noqa: E402
-
-matplotlib.use("Agg")
-import h5py  # noqa: E402
-import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+
+class _Lazy:
+    """A module imported on first use: matplotlib (Agg backend) and h5py take ~0.6 s to import, so --help
+    and usage errors answer without them."""
+
+    def __init__(self, load):
+        self._load = load
+        self._module = None
+
+    def __getattr__(self, name):
+        if self._module is None:
+            self._module = self._load()
+        return getattr(self._module, name)
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot
+    return matplotlib.pyplot
+
+
+def _h5py():
+    import h5py as module
+    return module
+
+
+plt = _Lazy(_pyplot)  # the scripts use `from creepkit_plot import plt`
+h5py = _Lazy(_h5py)
 
 # Frame-kind bits of /macro/kind (core::FrameKind).
 KIND_START, KIND_LOG, KIND_UNIFORM, KIND_REQUESTED = 1, 2, 4, 8

@@ -8,7 +8,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import creepkit_plot as cp  # noqa: E402
-import matplotlib.pyplot as plt  # noqa: E402
+from creepkit_plot import plt  # noqa: E402  (imported on first use)
 
 NEEDS = """\
   ANALYSIS.h5 ...  creepkit-analyze results, one per run (any --pairs/--frames: only /macro/time and

@@ -10,9 +10,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import creepkit_plot as cp  # noqa: E402
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.collections import EllipseCollection  # noqa: E402
-from matplotlib.colors import Normalize  # noqa: E402
+from creepkit_plot import plt  # noqa: E402  (imported on first use)
 
 NEEDS = """\
   ANALYSIS.h5         a creepkit-analyze result with the intervals as pairs, e.g.
@@ -56,6 +54,8 @@ def main(argv=None):
                    help="colour range [-vmax, vmax] (default: the 99th percentile of |eps_xx,i| shown)")
     p.add_argument("--grain-diameter", type=float, default=1.0, help="marker diameter [d_p] (default 1)")
     a = p.parse_args(argv)
+    from matplotlib.collections import EllipseCollection
+    from matplotlib.colors import Normalize
     cp.style()
     ri = cp.run_infos([a.analysis], a.fit, a.tau1)[0]
     an = ri.analysis

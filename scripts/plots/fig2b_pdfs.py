@@ -10,7 +10,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import creepkit_plot as cp  # noqa: E402
-import matplotlib.pyplot as plt  # noqa: E402
+from creepkit_plot import plt  # noqa: E402  (imported on first use)
 
 NEEDS = """\
   ANALYSIS.h5      a creepkit-analyze result with the intervals as pairs, e.g.
