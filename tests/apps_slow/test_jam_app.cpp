@@ -29,7 +29,9 @@ extern char** environ;
 namespace fs = std::filesystem;
 using creepkit::test::dataset;
 
-namespace {
+// A named namespace around the helpers and the tests, not an anonymous one: the unity build compiles this
+// file together with test_creep_app.cpp, whose helpers have the same names.
+namespace jam_app_test {
 
 const std::string kBin = std::string(CREEPKIT_BINARY_DIR) + "/bin/creepkit-jam";
 
@@ -86,8 +88,6 @@ void expect_same_packing(const fs::path& a, const fs::path& b) {
     EXPECT_EQ(dataset(a, name), dataset(b, name)) << name << ": " << a << " vs " << b;
 }
 
-}  // namespace
-
 TEST(JamApp, ResumeAfterSigtermAndSigkillWritesThePackingOfTheUninterruptedRun) {
   const fs::path d = creepkit::test::scratch_dir("jam");
   ASSERT_EQ(run(base_args(d / "ref.h5"), d / "ref.json"), 0);
@@ -133,3 +133,5 @@ TEST(JamApp, ResumeRefusesChangedOptionsAndAMissingCheckpoint) {
   EXPECT_EQ(code, 1);
   EXPECT_THAT(msg, ::testing::HasSubstr("never.h5.ckpt: no such checkpoint"));
 }
+
+}  // namespace jam_app_test
