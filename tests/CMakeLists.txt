@@ -7,13 +7,14 @@ function(creepkit_test_settings name)
   # Test code itself needs no -O3 (the libraries it calls keep their flags): -O1 compiles the template-heavy
   # test files markedly faster, which is most of `make test`'s budget.
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
-  if(CREEPKIT_SANITIZE AND NOT name STREQUAL "test_core")
+  if(CREEPKIT_SANITIZE)
     # Under the sanitizers, the test code itself at -O0 (the libraries it tests keep -O1 and are instrumented
     # the same way): an instrumented test file compiles about a third faster (test_pair_kernel_octahedron.cpp:
-    # 52 instead of 77 CPU-seconds), and the test programs are most of the sanitizer build. Not test_core:
-    # the Eigen calls GCC leaves out of line in the -O1 libraries link to the first copy of each inline
-    # function, the test objects' own; at -O0 the library's geometry ran unoptimised, and test_core took 92 s
-    # instead of about 20 (docs/benchmarks.md, "make test wall time under the budget").
+    # 52 instead of 77 CPU-seconds), and the test programs are most of the sanitizer build. The libraries'
+    # objects come first on each test program's link line (creepkit_test_exe), so that the Eigen functions
+    # GCC leaves out of line at -O1 link to the libraries' own copies, not to the -O0 copies of the test
+    # objects (before that, test_core had to stay at -O1: its library geometry ran unoptimised, 92 s
+    # instead of about 20; docs/benchmarks.md).
     target_compile_options(${name} PRIVATE -O0)
   endif()
 endfunction()
@@ -39,11 +40,20 @@ function(creepkit_test_exe name dir label)
   add_executable(${name} ${_src})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main GTest::gmock creepkit_warnings)
   creepkit_test_settings(${name})
-  if(CREEPKIT_SANITIZE AND name STREQUAL "test_core")
-    # test_core keeps -O1 under the sanitizers (above), so it cannot use the -O0 header.
-    target_precompile_headers(${name} PRIVATE ${CREEPKIT_TEST_PCH_HEADERS})
-  else()
-    target_precompile_headers(${name} REUSE_FROM creepkit_test_pch)
+  target_precompile_headers(${name} REUSE_FROM creepkit_test_pch)
+  if(CREEPKIT_SANITIZE)
+    # The creepkit libraries this program links, whole, before its own objects: link options precede the
+    # objects on CMake's link line, and the linker keeps the first copy of each inline function (COMDAT)
+    # it meets, here the libraries' -O1 ones (the -O0 test code, creepkit_test_settings). The libraries
+    # still follow in the normal order, where nothing more is pulled from them.
+    set(_first "")
+    foreach(_lib IN ITEMS creepkit_core creepkit_io creepkit_analysis)
+      string(REPLACE "creepkit_" "creepkit::" _alias ${_lib})
+      if(_lib STREQUAL "creepkit_core" OR _alias IN_LIST ARGN OR "creepkit_app_common" IN_LIST ARGN)
+        list(APPEND _first "$<TARGET_FILE:${_lib}>")
+      endif()
+    endforeach()
+    target_link_options(${name} PRIVATE "LINKER:--whole-archive" ${_first} "LINKER:--no-whole-archive")
   endif()
   if(CREEPKIT_SANITIZE)
     # Under the sanitizers every process start costs ~1 s (shadow memory, interceptors): run each test
