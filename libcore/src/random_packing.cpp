@@ -1,4 +1,5 @@
 #include "creepkit/core/random_packing.hpp"
+#include "creepkit/core/spatial_order.hpp"
 #include "creepkit/core/format.hpp"
 
 #include "creepkit/core/orientation.hpp"
@@ -81,6 +82,7 @@ State make_random_packing(const RandomPackingParams& params, const ContactModel&
     }
   }
   State state = make_state(cell, s, q);
+  sort_grains_spatially(state);  // memory locality of the force loop (spatial_order.hpp)
 
   NeighborList nl(model.interaction_range(), params.skin);
   nl.build(state.cell, state.s);

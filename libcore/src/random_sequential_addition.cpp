@@ -1,4 +1,5 @@
 #include "creepkit/core/dynamics/random_sequential_addition.hpp"
+#include "creepkit/core/spatial_order.hpp"
 
 #include "creepkit/core/contact/pair_kernel.hpp"
 #include "creepkit/core/rng_streams.hpp"
@@ -109,7 +110,9 @@ State random_sequential_addition(const ConvexPolyhedron& shape, const RsaParams&
       throw std::runtime_error("RSA: grain " + std::to_string(i) + " could not be placed in " +
                                std::to_string(p.max_attempts) + " attempts at phi = " + std::to_string(p.phi));
   }
-  return make_state(cell, s, q);
+  State state = make_state(cell, s, q);
+  sort_grains_spatially(state);  // memory locality of the force loop (spatial_order.hpp)
+  return state;
 }
 
 }  // namespace creepkit::core

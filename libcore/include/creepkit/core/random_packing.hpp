@@ -8,6 +8,7 @@
 //  2. Uniform random lattice coordinates and uniformly random orientations (normalised 4-vectors of
 //     standard Gaussians), from Philox4x64 (Random123) keyed by the seed, with the grain id as counter,
 //     so the packing does not depend on the thread count or on the order of generation.
+//     The grains are then renumbered in Morton order of their positions (sort_grains_spatially).
 //  3. A cheap overlap-reducing relaxation: capped steepest descent on U,
 //       Δr_i = clamp(μ F_i, δ_max),  Δθ_i = clamp(μ M_i / R², δ_max / R)   (lab-frame rotation vector),
 //     μ = `mobility` [d_p / (Y d_p²)], for `relaxation_steps` steps or until max V_ij ≤ target_max_overlap.

@@ -5,7 +5,8 @@
 // Gaussians), and a placement is rejected if it overlaps any grain already placed (separating-axis test,
 // physics.md §2.3). Attempt k of grain i draws its numbers from Philox4x32-10 keyed by the seed, with the
 // counter (stream, i, k, word): the packing depends only on (N, φ_0, shape, seed), never on thread count
-// or platform RNG state.
+// or platform RNG state. The placed grains are then renumbered in Morton order of their positions
+// (sort_grains_spatially, spatial_order.hpp), for the memory locality of every later force evaluation.
 #include "creepkit/core/shapes/convex_polyhedron.hpp"
 #include "creepkit/core/state.hpp"
 
