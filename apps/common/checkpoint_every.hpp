@@ -15,4 +15,9 @@ struct CheckpointEvery {
 /// the option and the value otherwise.
 CheckpointEvery parse_checkpoint_every(const std::string& text);
 
+/// True when a checkpoint is due after `steps` steps and `seconds` of wall time since the last one.
+inline bool checkpoint_due(const CheckpointEvery& every, std::int64_t steps, double seconds) {
+  return (every.steps > 0 && steps >= every.steps) || (every.seconds > 0 && seconds >= every.seconds);
+}
+
 }  // namespace creepkit::app

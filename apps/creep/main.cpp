@@ -7,6 +7,7 @@
 // prints the progress. --resume continues bit for bit.
 #include "checkpoint_every.hpp"
 #include "cli.hpp"
+#include "stop_signal.hpp"
 #include "parse_numbers.hpp"
 
 #include "creepkit/core/dynamics/builtin_backend.hpp"
@@ -20,10 +21,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -34,9 +33,6 @@ using nlohmann::json;
 using namespace creepkit;
 
 namespace {
-
-std::atomic<int> g_signal{0};
-extern "C" void on_signal(int sig) { g_signal = sig; }
 
 using app::CheckpointEvery;
 using app::parse_checkpoint_every;
@@ -60,11 +56,10 @@ class RunControl final : public core::Observer {
       started_ = true;
       wall0_ = last_ckpt_ = last_report_ = now;
     }
-    signal_ = g_signal.load();
+    signal_ = app::stop_signal();
     const double since = std::chrono::duration<double>(now - last_ckpt_).count();
     if (signal_) return core::Action::kCheckpointAndStop;
-    const bool due = (every_.steps > 0 && static_cast<std::int64_t>(p.steps_since_checkpoint) >= every_.steps) ||
-                     (every_.seconds > 0 && since >= every_.seconds);
+    const bool due = app::checkpoint_due(every_, static_cast<std::int64_t>(p.steps_since_checkpoint), since);
     if (!quiet_ && std::chrono::duration<double>(now - last_report_).count() >= (tty_ ? 0.5 : 30.0)) {
       last_report_ = now;
       const double el = std::chrono::duration<double>(now - wall0_).count();
@@ -213,8 +208,7 @@ int main(int argc, char** argv) {
     const bool tty = ::isatty(2) && !common.quiet;
     RunControl control(ckpt_every, common.quiet, tty);
     core::Observer* const observers[] = {trajectory.get(), &control};
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    app::catch_stop_signals();
     core::OverdampedBackend backend;
     const core::CreepResult res = backend.creep(cp, start, observers);
     if (!res.completed) {

@@ -6,6 +6,7 @@
 // bit for bit: the packing is the one the uninterrupted run writes.
 #include "checkpoint_every.hpp"
 #include "cli.hpp"
+#include "stop_signal.hpp"
 
 #include "creepkit/core/contact/contact_statistics.hpp"
 #include "creepkit/core/dynamics/builtin_backend.hpp"
@@ -17,10 +18,8 @@
 
 #include <unistd.h>
 
-#include <atomic>
 #include <cmath>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -40,9 +39,6 @@ json matrix_json(const Eigen::Matrix3d& m) {
   return a;
 }
 
-std::atomic<int> g_signal{0};
-extern "C" void on_signal(int sig) { g_signal = sig; }
-
 // The FIRE progress line on stderr (rewritten in place on a terminal) every progress_every iterations, and
 // the checkpoint policy: a checkpoint when the interval (wall time or iterations) has passed, and a
 // checkpoint and stop on SIGINT/SIGTERM. Checkpoints are written by `write`.
@@ -58,12 +54,12 @@ class JamControl final : public creepkit::core::Observer {
       std::fprintf(stderr, "%sjam: iteration %lld  H = %.12g  phi = %.5f  residuals F %.2e M %.2e sigma %.2e%s",
                    tty_ ? "\r" : "", static_cast<long long>(g.iteration), g.enthalpy, g.phi, g.residuals.force,
                    g.residuals.moment, g.residuals.stress, tty_ ? "   " : "\n");
-    signal_ = g_signal.load();
+    signal_ = creepkit::app::stop_signal();
     if (signal_) return Action::kCheckpointAndStop;
     const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_ckpt_).count();
-    const bool due = (every_.steps > 0 && static_cast<std::int64_t>(p.steps_since_checkpoint) >= every_.steps) ||
-                     (every_.seconds > 0 && since >= every_.seconds);
-    return due ? Action::kCheckpoint : Action::kContinue;
+    return creepkit::app::checkpoint_due(every_, static_cast<std::int64_t>(p.steps_since_checkpoint), since)
+               ? Action::kCheckpoint
+               : Action::kContinue;
   }
   void on_checkpoint(const creepkit::core::CheckpointInfo& info) override {
     if (!info.jam) return;
@@ -225,8 +221,7 @@ int main(int argc, char** argv) {
     JamControl control(ckpt_every, common.quiet, tty,
                        [&](const core::JammingCheckpoint& jc) { write_jam_checkpoint(ckpt_path, jc, run_options); });
     core::Observer* const observers[] = {&control};
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    app::catch_stop_signals();
     core::OverdampedBackend backend;
     const core::JamResult jr = backend.jam(protocol, resume_point ? &*resume_point : nullptr, observers);
     if (!jr.completed) {

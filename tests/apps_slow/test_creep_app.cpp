@@ -5,14 +5,10 @@
 #include "creepkit/io/result_file.hpp"
 #include "support/files.hpp"
 #include "support/h5_values.hpp"
+#include "support/processes.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -24,7 +20,6 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
 namespace fs = std::filesystem;
 using creepkit::test::dataset;
 using namespace creepkit;
@@ -40,22 +35,7 @@ std::vector<std::string> base_args(const fs::path& out, double sigma_ext, double
           "-q"};
 }
 
-pid_t spawn(std::vector<std::string> args) {
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
-}
-
-int run(std::vector<std::string> args) {
-  const pid_t pid = spawn(std::move(args));
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
+int run(std::vector<std::string> args) { return creepkit::test::run(std::move(args)); }
 
 void expect_same_state(const fs::path& a, const fs::path& b) {
   const io::Checkpoint x = io::read_checkpoint(a), y = io::read_checkpoint(b);
@@ -67,19 +47,11 @@ void expect_same_state(const fs::path& a, const fs::path& b) {
 
 // Starts a run, waits until its first checkpoint exists, then sends `sig`.
 void interrupt(std::vector<std::string> args, const fs::path& ckpt, int sig) {
-  fs::remove(ckpt);
-  const pid_t pid = spawn(std::move(args));
-  ASSERT_GT(pid, 0);
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(ckpt) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
-  kill(pid, sig);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = creepkit::test::interrupt(std::move(args), ckpt, sig, std::chrono::milliseconds(20),
+                                               std::chrono::milliseconds(150));
+  ASSERT_GE(status, 0);
   if (sig == SIGTERM) {
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+    EXPECT_EQ(status, 128 + SIGTERM);
   }
 }
 

@@ -6,14 +6,13 @@
 #include "creepkit/io/result_file.hpp"
 #include "support/files.hpp"
 #include "support/h5_values.hpp"
+#include "support/processes.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -22,10 +21,8 @@
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <thread>
 #include <vector>
 
-extern char** environ;
 namespace fs = std::filesystem;
 using creepkit::test::dataset;
 
@@ -38,15 +35,6 @@ const std::string kBin = std::string(CREEPKIT_BINARY_DIR) + "/bin/creepkit-jam";
 // P = 1e-4: about 5000 FIRE iterations (~1 s), long enough to be interrupted after its first checkpoint.
 std::vector<std::string> base_args(const fs::path& out) {
   return {kBin, "--n", "64", "--pressure", "1e-4", "--seed", "3", "--skin", "0.1", "-o", out.string(), "-q"};
-}
-
-pid_t spawn(std::vector<std::string> args) {
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
 }
 
 int run(std::vector<std::string> args, const fs::path& stdout_to = {}) {
@@ -68,17 +56,8 @@ std::string run_stderr(std::vector<std::string> args, const fs::path& err, int* 
 
 // Starts a run, waits until its first checkpoint exists, then sends `sig`; returns the exit status.
 int interrupt(std::vector<std::string> args, const fs::path& ckpt, int sig) {
-  fs::remove(ckpt);
-  const pid_t pid = spawn(std::move(args));
-  if (pid <= 0) return -1;
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(ckpt) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  kill(pid, sig);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return creepkit::test::interrupt(std::move(args), ckpt, sig, std::chrono::milliseconds(5),
+                                   std::chrono::milliseconds(50));
 }
 
 void expect_same_packing(const fs::path& a, const fs::path& b) {
