@@ -101,20 +101,14 @@ void write_jam_checkpoint(const std::string& path, const creepkit::core::Jamming
   creepkit::io::write_checkpoint(path, ck);
 }
 
-// Reads a checkpoint written by write_jam_checkpoint and refuses one of another run (an option differs:
-// the message names it and both values).
+// Reads a checkpoint written by write_jam_checkpoint and refuses one of another run (io::require_same_options).
 creepkit::core::JammingCheckpoint read_jam_checkpoint(const std::string& path, const json& options) {
   namespace fs = std::filesystem;
   if (!fs::exists(path)) throw std::runtime_error(path + ": no such checkpoint (--resume needs the file a stopped run left)");
   const creepkit::io::Checkpoint ck = creepkit::io::read_checkpoint(path);
   if (!ck.extra.is_object() || ck.extra.value("kind", "") != "jam")
     throw std::runtime_error(path + ": /extra: not a creepkit-jam checkpoint");
-  for (const auto& [key, value] : options.items()) {
-    if (!ck.options.contains(key) || ck.options[key] != value)
-      throw std::runtime_error(path + ": option " + key + ": the checkpoint has " +
-                               (ck.options.contains(key) ? ck.options[key].dump() : std::string("none")) +
-                               ", the command line " + value.dump() + " (resume only the same run)");
-  }
+  creepkit::io::require_same_options(ck, options, path);
   creepkit::core::JammingCheckpoint jc;
   try {
     jc.state = ck.state;

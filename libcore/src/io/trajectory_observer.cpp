@@ -68,12 +68,7 @@ void TrajectoryObserver::on_start(const core::RunInfo& info) {
 
 std::unique_ptr<TrajectoryObserver> TrajectoryObserver::resume(const Config& config, core::ResumePoint& point) {
   const Checkpoint ck = read_checkpoint(config.checkpoint);
-  const json& cur = config.run_options;
-  for (auto it = cur.begin(); it != cur.end(); ++it)
-    if (!ck.options.contains(it.key()) || ck.options[it.key()] != it.value())
-      throw std::runtime_error("--resume: option " + it.key() + " = " + it.value().dump() + " differs from the checkpointed run (" +
-                               (ck.options.contains(it.key()) ? ck.options[it.key()].dump() : "absent") + ") in " +
-                               config.checkpoint.string());
+  require_same_options(ck, config.run_options, config.checkpoint);
   H5mdWriter w = H5mdWriter::open_append(config.trajectory, config.writer);
   if (w.n_frames() < ck.n_frames)
     throw std::runtime_error(config.trajectory.string() + ": has " + std::to_string(w.n_frames()) +
