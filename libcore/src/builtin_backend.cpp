@@ -88,11 +88,7 @@ JamResult OverdampedBackend::jam(const JamProtocol& protocol, const JammingCheck
     return r;
   }
   {  // the converged iteration's progress line
-    double vgrains = 0.0;
-    for (std::size_t i = 0; i < r.state.size(); ++i)
-      vgrains += protocol.model.shapes[static_cast<std::size_t>(r.state.species_of(i))].volume();
-    const JammingProgress g{r.report.iterations, r.report.enthalpy_final, vgrains / r.state.cell.volume(),
-                            r.report.residuals};
+    const JammingProgress g{r.report.iterations, r.report.enthalpy_final, r.report.phi_final, r.report.residuals};
     (void)strongest(observers, progress_of(g, true));  // no step follows: requests are moot
   }
   EvaluationOptions eo;

@@ -189,6 +189,7 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p, const
     evaluate();
   }
   rep.enthalpy_final = ev.energy + p.pressure * x.cell.volume();
+  rep.phi_final = vgrains / x.cell.volume();
   rep.fire_restarts = fire.n_restarts;
   rep.neighbor_builds = builds0 + nl.n_builds();
   return rep;

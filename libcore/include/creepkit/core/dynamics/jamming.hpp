@@ -71,6 +71,7 @@ struct JammingReport {
   bool converged = false;
   double enthalpy_initial = 0.0;  ///< [Y d_p³]
   double enthalpy_final = 0.0;
+  double phi_final = 0.0;         ///< N V_grain / Ω at the final state
   JammingResiduals residuals;     ///< at the final state
   std::int64_t fire_restarts = 0;
   std::uint64_t neighbor_builds = 0;
