@@ -81,8 +81,10 @@ const char* cell_update_name(creepkit::core::CellUpdate u) {
 }
 
 // The FIRE position as a checkpoint file (io::Checkpoint: the exact state, FIRE's velocities in
-// /fire/velocity, its scalars and the counters in /extra, the run's options in /options).
-void write_jam_checkpoint(const std::string& path, const creepkit::core::JammingCheckpoint& jc, const json& options) {
+// /fire/velocity, its scalars and the counters in /extra, the run's options in /options). wall_seconds: the
+// run's wall time so far, over all its segments [s] (not part of the state: a resume does not depend on it).
+void write_jam_checkpoint(const std::string& path, const creepkit::core::JammingCheckpoint& jc, const json& options,
+                          double wall_seconds) {
   creepkit::io::Checkpoint ck;
   ck.state = jc.state;
   ck.options = options;
@@ -92,6 +94,7 @@ void write_jam_checkpoint(const std::string& path, const creepkit::core::Jamming
               {"cell_update", cell_update_name(jc.cell_update)},
               {"enthalpy_initial", jc.enthalpy_initial},
               {"neighbor_builds", jc.neighbor_builds},
+              {"wall_seconds", wall_seconds},
               {"fire",
                {{"dt", jc.fire.dt},
                 {"alpha", jc.fire.alpha},
@@ -102,7 +105,9 @@ void write_jam_checkpoint(const std::string& path, const creepkit::core::Jamming
 }
 
 // Reads a checkpoint written by write_jam_checkpoint and refuses one of another run (io::require_same_options).
-creepkit::core::JammingCheckpoint read_jam_checkpoint(const std::string& path, const json& options) {
+// *wall_seconds: the wall time of the run up to the checkpoint [s] (0 for a checkpoint without it).
+creepkit::core::JammingCheckpoint read_jam_checkpoint(const std::string& path, const json& options,
+                                                      double* wall_seconds) {
   namespace fs = std::filesystem;
   if (!fs::exists(path)) throw std::runtime_error(path + ": no such checkpoint (--resume needs the file a stopped run left)");
   const creepkit::io::Checkpoint ck = creepkit::io::read_checkpoint(path);
@@ -118,6 +123,8 @@ creepkit::core::JammingCheckpoint read_jam_checkpoint(const std::string& path, c
     jc.cell_update = mode == "affine" ? creepkit::core::CellUpdate::kAffine : creepkit::core::CellUpdate::kSymmetricGauge;
     jc.enthalpy_initial = ck.extra.at("enthalpy_initial").get<double>();
     jc.neighbor_builds = ck.extra.at("neighbor_builds").get<std::uint64_t>();
+    *wall_seconds = ck.extra.value("wall_seconds", 0.0);
+    if (!(*wall_seconds >= 0.0)) throw std::runtime_error("wall_seconds " + std::to_string(*wall_seconds) + " is not >= 0");
     const json& f = ck.extra.at("fire");
     jc.fire.dt = f.at("dt").get<double>();
     jc.fire.alpha = f.at("alpha").get<double>();
@@ -208,12 +215,16 @@ int main(int argc, char** argv) {
                               {"fire_dt_max", fire_dt_max},
                               {"rsa_attempts", rsa_attempts}};
     std::optional<core::JammingCheckpoint> resume_point;
-    if (resume) resume_point = read_jam_checkpoint(ckpt_path, run_options);
+    double wall_before = 0.0;  // wall time of the segments before this one [s]
+    if (resume) resume_point = read_jam_checkpoint(ckpt_path, run_options, &wall_before);
     const auto t0 = std::chrono::steady_clock::now();
+    const auto wall_total = [&]() {
+      return wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
     const bool tty = ::isatty(2) && !common.quiet;
     protocol.progress_every = tty ? 200 : 5000;
     JamControl control(ckpt_every, common.quiet, tty,
-                       [&](const core::JammingCheckpoint& jc) { write_jam_checkpoint(ckpt_path, jc, run_options); });
+                       [&](const core::JammingCheckpoint& jc) { write_jam_checkpoint(ckpt_path, jc, run_options, wall_total()); });
     core::Observer* const observers[] = {&control};
     app::catch_stop_signals();
     core::OverdampedBackend backend;
@@ -230,7 +241,7 @@ int main(int argc, char** argv) {
     const core::Evaluation& ev = jr.evaluation;
     const core::ContactStatistics& cs = jr.contacts;
     const core::JammingReport& rep = jr.report;
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall = wall_total();
     json types = json::object();
     for (int t = 1; t < core::kNumContactTypes; ++t)
       types[std::string(core::to_string(static_cast<core::ContactType>(t)))] = cs.type_counts[static_cast<std::size_t>(t)];
@@ -258,7 +269,10 @@ int main(int argc, char** argv) {
                     {"phi0", phi0},
                     {"shape", shape},
                     {"wall_seconds", wall}};
-    if (resume_point) summary["resumed_at_iteration"] = resume_point->iteration;  // wall_seconds: since then
+    if (resume_point) {  // wall_seconds counts every segment; the last one started here
+      summary["resumed_at_iteration"] = resume_point->iteration;
+      summary["wall_seconds_before_resume"] = wall_before;
+    }
     json params = io::model_parameters(model, pressure, {{"seed", seed}, {"skin", jp.skin}, {"jamming", summary}});
     io::write_packing(output, state, ev, params, app::command_line(argc, argv));
     const std::string text = summary.dump(2);

@@ -10,6 +10,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -84,10 +85,21 @@ TEST(JamApp, ResumeAfterSigtermAndSigkillWritesThePackingOfTheUninterruptedRun) 
     EXPECT_EQ(ck.extra.at("kind").get<std::string>(), "jam");
     EXPECT_EQ(ck.velocity.size(), 6u * 64u + 9u);
     EXPECT_GT(ck.extra.at("iteration").get<std::int64_t>(), 0);
+    const double wall_at_checkpoint = ck.extra.at("wall_seconds").get<double>();
+    EXPECT_GT(wall_at_checkpoint, 0.0);
     args.back() = "2";  // resume on another thread count
     args.push_back("--resume");
+    const auto resume_start = std::chrono::steady_clock::now();
     ASSERT_EQ(run(args, d / "resumed.json"), 0) << "signal " << sig;
+    const double resume_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - resume_start).count();
     expect_same_packing(d / "ref.h5", out);
+    // The summary's wall time covers the segment before the checkpoint and the resumed one, not only the last.
+    std::ifstream summary_in(d / "resumed.json");
+    const nlohmann::json summary = nlohmann::json::parse(summary_in);
+    EXPECT_EQ(summary.at("resumed_at_iteration").get<std::int64_t>(), ck.extra.at("iteration").get<std::int64_t>());
+    EXPECT_EQ(summary.at("wall_seconds_before_resume").get<double>(), wall_at_checkpoint);
+    EXPECT_GT(summary.at("wall_seconds").get<double>(), wall_at_checkpoint);
+    EXPECT_LE(summary.at("wall_seconds").get<double>(), wall_at_checkpoint + resume_wall);
     EXPECT_FALSE(fs::exists(ckpt));
   }
 }
