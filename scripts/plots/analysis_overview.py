@@ -3,38 +3,51 @@
 <eps_xx> per interval, the eps_xx PDF with its Gaussian fit, and C_gamma(r) with xi.
 
 Usage: /usr/bin/python3 scripts/plots/analysis_overview.py ANALYSIS.h5 OUT.png
-(Debian's python3: it has h5py and matplotlib; pyenv's python3 on PATH does not.)
+(Debian's python3: it has h5py and matplotlib; pyenv's python3 on PATH does not.) A missing file or
+dataset is one line on stderr and exit status 1 (creepkit_plot.run).
 """
+import argparse
+import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import h5py  # noqa: E402
-import matplotlib.pyplot as plt  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import numpy as np  # noqa: E402
+from creepkit_plot import PlotError, open_h5, plt, read, run  # noqa: E402
 
 
-def main(path, out):
-    with h5py.File(path, "r") as f:
-        t = f["macro/time"][()]
-        exx = f["macro/eps_xx"][()]
-        etr = f["macro/eps_transverse"][()]
-        ev = f["macro/eps_v"][()]
-        gam = f["macro/gamma"][()]
-        tb = f["pairs/t_b"][()]
-        ta = f["pairs/t_a"][()]
-        d2 = f["stats/mean_D2"][()]
-        alpha = f["stats/alpha_eps_xx"][()]
-        pdf = f["stats/pdf"][()]
-        edges = f["stats/pdf_edges"][()]
-        mu = f["stats/gauss_mu"][()]
-        w = f["stats/gauss_w"][()]
+def parse(argv):
+    p = argparse.ArgumentParser(
+        description="Overview figure of one creepkit-analyze result file (docs/analysis-output.md): cell "
+                    "strain, <D2_i> and alpha per interval, eps_xx PDFs with Gaussian fits, C_gamma(r) with xi.")
+    p.add_argument("analysis", metavar="ANALYSIS.h5", help="a creepkit-analyze result file")
+    p.add_argument("out", metavar="OUT.png", help="the figure (its extension chooses the format)")
+    return p.parse_args(argv)
+
+
+def main(argv=None):
+    args = parse(argv)
+    path, out = args.analysis, args.out
+    with open_h5(path) as f:
+        t = read(f, "macro/time")
+        exx = read(f, "macro/eps_xx")
+        etr = read(f, "macro/eps_transverse")
+        ev = read(f, "macro/eps_v")
+        gam = read(f, "macro/gamma")
+        tb = read(f, "pairs/t_b")
+        ta = read(f, "pairs/t_a")
+        d2 = read(f, "stats/mean_D2")
+        alpha = read(f, "stats/alpha_eps_xx")
+        pdf = read(f, "stats/pdf")
+        edges = read(f, "stats/pdf_edges")
+        mu = read(f, "stats/gauss_mu")
+        w = read(f, "stats/gauss_w")
         has_c = "correlation" in f
         if has_c:
-            r = f["correlation/r"][()]
-            C = f["correlation/C"][()]
-            xi = f["correlation/xi"][()]
+            r = read(f, "correlation/r")
+            C = read(f, "correlation/C")
+            xi = read(f, "correlation/xi")
+    if len(tb) == 0:
+        raise PlotError(f"{path}: /pairs/t_b is empty: no frame pairs to show")
     fig, ax = plt.subplots(2, 2, figsize=(10, 8))
     a = ax[0, 0]
     a.plot(t, exx, label=r"$E_{xx}$")
@@ -78,11 +91,15 @@ def main(path, out):
         a.legend()
     fig.suptitle(path)
     fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    d = os.path.dirname(os.path.abspath(out))
+    os.makedirs(d, exist_ok=True)
+    try:
+        fig.savefig(out, dpi=110)
+    except (OSError, ValueError) as e:
+        raise PlotError(f"{out}: cannot write the figure ({e})") from None
     print(f"analysis_overview: wrote {out}")
+    return fig
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    main(sys.argv[1], sys.argv[2])
+    run(main)

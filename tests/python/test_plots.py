@@ -11,10 +11,13 @@ synthetic creepkit H5MD trajectory (docs/file-format.md), then
 
 Run: /usr/bin/python3 -W ignore tests/python/test_plots.py   (unittest; no pytest needed)
 """
+import contextlib
 import importlib.util
+import io
 import json
 import os
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -644,6 +647,39 @@ class FigureScripts(unittest.TestCase):
                 ins = ax.child_axes[0].get_position().transformed(fig.transFigure)
                 self.assertFalse(leg.overlaps(ins), f"legend {leg} overlaps inset {ins}")
                 plt.close(fig)
+
+    def test_AnalysisOverviewPlotsTheFileAndReportsAMissingDatasetInOneLine(self):
+        # scripts/plots/analysis_overview.py (make demo's one-file overview), in-process: the panels carry
+        # the file's numbers; a missing file or dataset is one line and exit status 1 (creepkit_plot.run).
+        mod = load_script("analysis_overview")
+        out = self.out("overview.png")
+        fig = mod.main([self.ref_path, out])
+        self.assertTrue(os.path.isfile(out))
+        with open(out, "rb") as fh:
+            self.assertEqual(fh.read(8), b"\x89PNG\r\n\x1a\n")
+        a = fig.axes[0]
+        np.testing.assert_array_equal(a.get_lines()[0].get_xdata(), self.ref["time"])
+        np.testing.assert_array_equal(a.get_lines()[3].get_ydata(), self.ref["gamma"])
+        plt.close(fig)
+        bad = os.path.join(self.d, "no_pdf.h5")
+        with h5py.File(self.ref_path, "r") as src, h5py.File(bad, "w") as dst:
+            for k in src:
+                src.copy(k, dst)
+            del dst["stats/pdf"]
+        for argv, message in (([os.path.join(self.d, "nope.h5"), out], "nope.h5: no such file"),
+                              ([bad, out], f"{bad}: missing dataset /stats/pdf")):
+            with self.subTest(argv=argv):
+                err = io.StringIO()
+                saved, sys.argv = sys.argv, ["analysis_overview.py"]  # run() names the script after argv[0]
+                try:
+                    with contextlib.redirect_stderr(err), self.assertRaises(SystemExit) as ex:
+                        mod.run(mod.main, argv)
+                finally:
+                    sys.argv = saved
+                self.assertEqual(ex.exception.code, 1)
+                self.assertEqual(len(err.getvalue().strip().splitlines()), 1, err.getvalue())
+                self.assertIn(message, err.getvalue())
+                self.assertTrue(err.getvalue().startswith("analysis_overview: error: "), err.getvalue())
 
     def test_Fig3bPressureOptionSelectsTheMainPanel(self):
         mod = load_script("fig3b_s_vs_gamma")
