@@ -2,6 +2,7 @@
 
 #include "creepkit/analysis/affine_fit.hpp"
 #include "creepkit/analysis/correlation_direct.hpp"
+#include "creepkit/analysis/correlation_field.hpp"
 #include "creepkit/analysis/correlation_fft.hpp"
 #include "creepkit/analysis/correlation_length.hpp"
 #include "creepkit/analysis/cumulative_nonaffine.hpp"
@@ -229,21 +230,17 @@ AnalyzeSummary run_analyze(const AnalyzeOptions& o) {
           const analysis::RadialBins want = analysis::make_radial_bins(o.bin_width, rmax);
           const int count = std::min(want.count, common_bins);
           common_bins = count;
-          // C_γ(r) is undefined for a field without variance (e.g. identical frames, or an exactly affine
-          // deformation): NaN with a warning, as the statistics do, instead of failing the whole analysis.
-          bool varies = false;
-          double first = std::numeric_limits<double>::quiet_NaN();
-          for (std::size_t g = 0; g < fit.gamma.size() && !varies; ++g) {
-            if (!fit.valid[g]) continue;
-            if (std::isnan(first))
-              first = fit.gamma[g];
-            else if (fit.gamma[g] != first)
-              varies = true;
-          }
-          if (n_valid >= 2 && !varies)
+          // C_γ(r) is undefined for a field without variance above round-off (e.g. identical frames, or an
+          // exactly affine deformation, whose γ_i agree to ~1e−15): NaN with a warning, as the statistics do,
+          // instead of failing the whole analysis (the criterion: analysis/correlation_field.hpp).
+          const analysis::FieldMoments moments = analysis::field_moments(fit.gamma, fit.valid);
+          // a non-finite γ_i goes to the estimator too, whose error names the grain
+          const bool estimate = moments.varies || !moments.finite;
+          if (n_valid >= 2 && !estimate)
             summary.warnings.push_back(pair_name(fp.a, fp.b) +
-                                       ": gamma_i is the same on every valid grain: C_gamma(r) and xi undefined (NaN)");
-          if (n_valid >= 2 && varies) {
+                                       ": gamma_i has no variance above round-off over the valid grains: C_gamma(r) "
+                                       "and xi undefined (NaN)");
+          if (n_valid >= 2 && estimate) {
             analysis::CorrelationResult cr;
             if (o.correlation == "direct") {
               bins = want;

@@ -1,6 +1,8 @@
 #include "correlation_common.hpp"
 
+#include "creepkit/analysis/correlation_field.hpp"
 #include "creepkit/analysis/correlation_length.hpp"
+#include "creepkit/core/format.hpp"
 
 #include <cmath>
 #include <limits>
@@ -23,7 +25,6 @@ ValidField extract_valid_field(const char* who, const core::Cell& cell, std::spa
                                 " [d_p] exceeds w_min/2 = " + std::to_string(half) +
                                 " [d_p] of this cell (separations would not be unique minimum images)");
   ValidField f;
-  double sum = 0.0, sum2 = 0.0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (!valid[i]) continue;
     if (!std::isfinite(gamma[i]) || !s[i].allFinite())
@@ -31,16 +32,19 @@ ValidField extract_valid_field(const char* who, const core::Cell& cell, std::spa
                                   std::to_string(i));
     f.s.push_back(s[i]);
     f.g.push_back(gamma[i]);
-    sum += gamma[i];
-    sum2 += gamma[i] * gamma[i];
   }
-  const double n = static_cast<double>(f.g.size());
   if (f.g.size() < 2)
     throw std::invalid_argument(std::string(who) + ": needs >= 2 valid grains, got " + std::to_string(f.g.size()));
-  f.mean = sum / n;
-  f.mean_square = sum2 / n;
-  if (!(f.mean_square - f.mean * f.mean > 0.0))
-    throw std::invalid_argument(std::string(who) + ": the field has zero variance over the valid grains");
+  const FieldMoments m = field_moments(gamma, valid);
+  if (!m.varies)
+    throw std::invalid_argument(std::string(who) + ": the field has no variance above round-off over the valid grains "
+                                "(variance " + core::format_number(m.variance, 3) + ", mean " + core::format_number(m.mean, 3) +
+                                "; correlation_field.hpp)");
+  double sum2 = 0.0;
+  for (double g : f.g) sum2 += g * g;
+  f.mean = m.mean;
+  f.mean_square = sum2 / static_cast<double>(f.g.size());
+  f.variance = m.variance;
   return f;
 }
 
@@ -56,7 +60,7 @@ CorrelationResult finish_correlation(const RadialBins& bins, const ValidField& f
   res.mean_square = f.mean_square;
   res.n_valid = static_cast<std::int64_t>(f.g.size());
   res.r_max = bins.r_max();
-  const double var = f.mean_square - f.mean * f.mean;
+  const double var = f.variance;
   for (std::size_t k = 0; k < nb; ++k) {
     res.r[k] = bins.centre(static_cast<int>(k));
     res.C[k] = count[k] > 0.5 ? (sum_gg[k] / count[k] - f.mean * f.mean) / var

@@ -8,6 +8,7 @@
 #include "creepkit/io/h5md_writer.hpp"
 #include "creepkit/io/result_file.hpp"
 #include "support/files.hpp"
+#include "support/random_draws.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -47,7 +48,10 @@ Synthetic make_synthetic(int frames) {
   const int m = 7;
   for (int a = 0; a < m; ++a)
     for (int b = 0; b < m; ++b)
-      for (int c = 0; c < m; ++c) x.s.push_back(Vector3d((a + 0.5 + u(rng)) / m, (b + 0.5 + u(rng)) / m, (c + 0.5 + u(rng)) / m));
+      for (int c = 0; c < m; ++c) {
+        const Vector3d jitter = creepkit::test::draw_vector3(u, rng);
+        x.s.push_back(Vector3d((a + 0.5 + jitter.x()) / m, (b + 0.5 + jitter.y()) / m, (c + 0.5 + jitter.z()) / m));
+      }
   for (int f = 0; f < frames; ++f) {
     Matrix3d G = Matrix3d::Identity();
     G(0, 0) -= 1e-3 * f;         // creep-like: shortening along x
@@ -158,12 +162,19 @@ TEST(AnalyzeJob, ReferencePairsGiveTheAccumulatedMap) {
   o.cutoff = 1.3;
   o.correlation = "direct";
   o.quiet = true;
-  app::run_analyze(o);
+  const app::AnalyzeSummary summary = app::run_analyze(o);
   const auto gamma = io::read_double_dataset(o.output, "/grains/gamma");
   const double expect = core::strain_invariants(core::green_lagrange(x.F[2])).gamma;
   for (int i = 0; i < 343; ++i) EXPECT_NEAR(gamma.data[343 + i], expect, 1e-12);
   EXPECT_FALSE(io::has_object(o.output, "/stats/S"));  // reference pairs: S(t) is not meaningful
-  EXPECT_TRUE(io::has_object(o.output, "/correlation/C"));
+  // An exactly affine field: the γ_i agree to round-off, so C_γ(r) is undefined (NaN, one warning per
+  // pair), whichever way the compiler rounds (before, GCC's rounding left a variance of round-off and C was
+  // noise, and Clang's left none and the analysis failed).
+  ASSERT_TRUE(io::has_object(o.output, "/correlation/C"));
+  for (double c : io::read_double_dataset(o.output, "/correlation/C").data) EXPECT_TRUE(std::isnan(c));
+  int warned = 0;
+  for (const std::string& w : summary.warnings) warned += w.find("no variance above round-off") != std::string::npos;
+  EXPECT_EQ(warned, 2);
 }
 
 TEST(AnalyzeJob, FieldWithoutVarianceGivesNaNCorrelationAndAWarning) {

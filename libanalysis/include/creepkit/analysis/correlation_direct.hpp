@@ -15,7 +15,8 @@
 namespace creepkit::analysis {
 
 /// gamma: per-grain field (NaN allowed where valid = 0). Throws std::invalid_argument if the sizes differ,
-/// bins.r_max() > w_min/2 of the cell, fewer than 2 grains are valid, or the valid field has zero variance.
+/// bins.r_max() > w_min/2 of the cell, fewer than 2 grains are valid, or the valid field has no variance above round-off
+/// (field_moments(gamma, valid).varies is false: correlation_field.hpp).
 CorrelationResult correlation_direct(const core::Cell& cell, std::span<const Eigen::Vector3d> s,
                                      std::span<const double> gamma, std::span<const std::uint8_t> valid,
                                      const RadialBins& bins);

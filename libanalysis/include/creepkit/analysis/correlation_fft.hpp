@@ -61,7 +61,7 @@ class CorrelationFft {
 
   /// C_γ of the field gamma (valid grains only) at lattice coordinates s (any wrapping) in `cell` (t_a).
   /// Throws std::invalid_argument if sizes differ, bins.r_max() > w_min/2 of the cell, fewer than 2 grains
-  /// are valid, or the field has zero variance.
+  /// are valid, or the field has no variance above round-off (correlation_field.hpp).
   CorrelationResult compute(const core::Cell& cell, std::span<const Eigen::Vector3d> s,
                             std::span<const double> gamma, std::span<const std::uint8_t> valid);
 
