@@ -3,6 +3,7 @@
 // check the library's against, hard-core point sets, and frames built from lattice coordinates.
 #include "creepkit/core/cell.hpp"
 #include "creepkit/core/frame.hpp"
+#include "support/random_draws.hpp"
 
 #include <Eigen/Core>
 
@@ -28,7 +29,7 @@ inline std::vector<Eigen::Vector3d> uniform_lattice_points(std::size_t n, std::u
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<Eigen::Vector3d> s(n);
-  for (auto& x : s) x = Eigen::Vector3d(u(rng), u(rng), u(rng));
+  for (auto& x : s) x = creepkit::test::draw_vector3(u, rng);
   return s;
 }
 
@@ -62,7 +63,7 @@ inline std::vector<Eigen::Vector3d> hard_core_points(const core::Cell& cell, std
   std::size_t attempts = 0;
   while (s.size() < n && attempts < 2000 * n) {
     ++attempts;
-    const Eigen::Vector3d c(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d c = creepkit::test::draw_vector3(u, rng);
     const int b0 = cell_of(c, 0), b1 = cell_of(c, 1), b2 = cell_of(c, 2);
     bool ok = true;
     for (int x = -1; x <= 1 && ok; ++x)
@@ -92,8 +93,10 @@ inline std::vector<Eigen::Vector3d> jittered_lattice(int k, double jitter, std::
   std::vector<Eigen::Vector3d> s;
   for (int a = 0; a < k; ++a)
     for (int b = 0; b < k; ++b)
-      for (int c = 0; c < k; ++c)
-        s.emplace_back((a + 0.5 + u(rng)) / k, (b + 0.5 + u(rng)) / k, (c + 0.5 + u(rng)) / k);
+      for (int c = 0; c < k; ++c) {
+        const Eigen::Vector3d dj = creepkit::test::draw_vector3(u, rng);
+        s.emplace_back((a + 0.5 + dj.x()) / k, (b + 0.5 + dj.y()) / k, (c + 0.5 + dj.z()) / k);
+      }
   return s;
 }
 

@@ -5,6 +5,7 @@
 #include "creepkit/analysis/affine_fit.hpp"
 #include "creepkit/analysis/neighbor_list.hpp"
 #include "creepkit/core/cell.hpp"
+#include "support/random_draws.hpp"
 
 #include <Eigen/Core>
 
@@ -32,7 +33,7 @@ inline std::vector<Mode> random_modes(int count, int kmax, std::uint64_t seed) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<Mode> m;
   while (static_cast<int>(m.size()) < count) {
-    const Eigen::Vector3d k(ki(rng), ki(rng), ki(rng));
+    const Eigen::Vector3d k = creepkit::test::draw_vector3(ki, rng);
     if (k.squaredNorm() == 0) continue;
     m.push_back({k, 0.5 + u(rng), 2.0 * std::numbers::pi * u(rng)});
   }
@@ -58,8 +59,9 @@ inline RealisticField realistic_gamma(const core::Cell& cell, const std::vector<
   std::normal_distribution<double> nd(0.0, noise);
   std::vector<Eigen::Vector3d> sb(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
-    const Eigen::Vector3d u(amp * mode_sum(mx, s[i]) + nd(rng), amp * mode_sum(my, s[i]) + nd(rng),
-                            amp * mode_sum(mz, s[i]) + nd(rng));
+    const Eigen::Vector3d noise = creepkit::test::draw_vector3(nd, rng);
+    const Eigen::Vector3d u(amp * mode_sum(mx, s[i]) + noise.x(), amp * mode_sum(my, s[i]) + noise.y(),
+                            amp * mode_sum(mz, s[i]) + noise.z());
     sb[i] = s[i] + cb.h_inv() * u;
   }
   const AffineFitResult fit = fit_affine(neighbors_within(cell, s, cutoff), cell, s, cb, sb);

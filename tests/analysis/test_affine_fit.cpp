@@ -3,6 +3,7 @@
 #include "creepkit/core/strain.hpp"
 
 #include "analysis_test_support.hpp"
+#include "support/random_draws.hpp"
 
 #include <Eigen/Dense>
 #include <gmock/gmock.h>
@@ -81,7 +82,7 @@ TEST(AffineFit, PairsCrossingTheBoundaryKeepTheirImageFixedAtTa) {
   std::uniform_int_distribution<int> k(-3, 3);
   auto sb = sa;
   for (std::size_t i = 0; i < sa.size(); ++i) {
-    const Eigen::Vector3d off(k(rng), k(rng), k(rng));
+    const Eigen::Vector3d off = creepkit::test::draw_vector3(k, rng);
     sa[i] += off;
     sb[i] += off;
   }
@@ -120,7 +121,7 @@ TEST(AffineFit, MatchesTheDefinitionOnNonAffineDisplacements) {
   std::normal_distribution<double> nd(0.0, 0.02);
   std::vector<Eigen::Vector3d> sb(sa.size());
   for (std::size_t i = 0; i < sa.size(); ++i)
-    sb[i] = sa[i] + cb.h_inv() * Eigen::Vector3d(nd(rng), nd(rng), nd(rng));
+    sb[i] = sa[i] + cb.h_inv() * creepkit::test::draw_vector3(nd, rng);
   const NeighborList nl = neighbors_within(ca, sa, 1.7);
   const AffineFitResult r = fit_affine(nl, ca, sa, cb, sb);
   int checked = 0;
@@ -155,7 +156,7 @@ TEST(AffineFit, ResidualIsTheProjectorOfTheStackedNoise) {
   std::normal_distribution<double> nd(0.0, 1e-3);
   std::vector<Eigen::Vector3d> eta(sa.size()), sb(sa.size());
   for (std::size_t i = 0; i < sa.size(); ++i) {
-    eta[i] = Eigen::Vector3d(nd(rng), nd(rng), nd(rng));
+    eta[i] = creepkit::test::draw_vector3(nd, rng);
     sb[i] = sa[i] + cb.h_inv() * eta[i];
   }
   const NeighborList nl = neighbors_within(ca, sa, 1.6);
@@ -244,7 +245,7 @@ TEST(AffineFit, ResultsAreBitwiseIdenticalOnOneTwoAndFourThreads) {
   std::mt19937_64 rng(1);
   std::normal_distribution<double> nd(0.0, 1e-3);
   auto sb = sa;
-  for (auto& x : sb) x += Eigen::Vector3d(nd(rng), nd(rng), nd(rng));
+  for (auto& x : sb) x += creepkit::test::draw_vector3(nd, rng);
   const NeighborList nl = neighbors_within(ca, sa, 1.5);
   const int saved = omp_get_max_threads();
   std::vector<AffineFitResult> res;

@@ -1,6 +1,7 @@
 #include "creepkit/analysis/interval_analysis.hpp"
 
 #include "analysis_test_support.hpp"
+#include "support/random_draws.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -20,7 +21,7 @@ TEST(AnalyzeInterval, ShuffledFramesGiveTheSameResultsInAscendingIdOrder) {
   std::mt19937_64 rng(4);
   std::normal_distribution<double> nd(0.0, 1e-5);  // lattice units: 7e-5 d_p
   std::vector<Eigen::Vector3d> sb(sa.size());
-  for (std::size_t i = 0; i < sa.size(); ++i) sb[i] = sa[i] + Eigen::Vector3d(nd(rng), nd(rng), nd(rng));
+  for (std::size_t i = 0; i < sa.size(); ++i) sb[i] = sa[i] + creepkit::test::draw_vector3(nd, rng);
   std::vector<std::int64_t> ids(sa.size());
   for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = 1000 + 3 * static_cast<std::int64_t>(i);
   const core::Frame fa = test::make_frame(ca, sa, ids, 10.0, 100);

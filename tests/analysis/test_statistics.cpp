@@ -53,7 +53,10 @@ TEST(NonGaussianAlpha, LaplaceSampleIsOneWithinSamplingError) {
   std::exponential_distribution<double> e(1.0);
   std::bernoulli_distribution sign(0.5);
   std::vector<double> x(n);
-  for (auto& v : x) v = (sign(rng) ? 1.0 : -1.0) * e(rng);
+  for (auto& v : x) {
+    const double sg = sign(rng) ? 1.0 : -1.0;  // drawn first, as both compilers did when unsequenced
+    v = sg * e(rng);
+  }
   // Laplace(b = 1) central moments: E y^(2k) = (2k)!.
   const double sd = alpha_sampling_sd(2, 24, 720, 40320, n);
   EXPECT_NEAR(non_gaussian_alpha(x, all_valid(n)), 1.0, 4.0 * sd);

@@ -4,6 +4,7 @@
 #include "creepkit/analysis/neighbor_list.hpp"
 
 #include "../analysis/analysis_test_support.hpp"
+#include "support/random_draws.hpp"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -61,7 +62,7 @@ TEST(D2Noise, ExpectationMatchesTheDerivationOverManyRealisations) {
   std::vector<double> sum_d2(n, 0.0);
   std::vector<Eigen::Vector3d> sb(n);
   for (int r = 0; r < R; ++r) {
-    for (std::size_t i = 0; i < n; ++i) sb[i] = sa[i] + cb.h_inv() * Eigen::Vector3d(nd(rng), nd(rng), nd(rng));
+    for (std::size_t i = 0; i < n; ++i) sb[i] = sa[i] + cb.h_inv() * creepkit::test::draw_vector3(nd, rng);
     AffineFitOptions o;
     o.store_tensors = false;
     const AffineFitResult fit = fit_affine(nl, ca, sa, cb, sb, o);

@@ -28,7 +28,8 @@ TEST(NonGaussianAlphaSlow, GaussianAndLaplaceOverManySamples) {
   std::vector<double> xg(n), xl(n);
   for (std::size_t i = 0; i < n; ++i) {
     xg[i] = g(rng);
-    xl[i] = (sign(rng) ? 1.0 : -1.0) * e(rng);
+    const double sg = sign(rng) ? 1.0 : -1.0;  // drawn first, as both compilers did when unsequenced
+    xl[i] = sg * e(rng);
   }
   const std::vector<std::uint8_t> v(n, 1);
   EXPECT_NEAR(non_gaussian_alpha(xg, v), 0.0, 4.0 * alpha_sd(1, 3, 15, 105, n));

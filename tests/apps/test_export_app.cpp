@@ -8,6 +8,7 @@
 #include "creepkit/io/result_file.hpp"
 #include "creepkit/io/trajectory_reader.hpp"
 #include "support/files.hpp"
+#include "support/random_draws.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -55,10 +56,13 @@ std::vector<core::Frame> make_frames() {
     fr.kind = f == 0 ? core::kFrameStart : (f == 1 ? core::kFrameLog : core::kFrameUniform);
     for (int i = 0; i < kN; ++i) {
       fr.id.push_back(100 + kN - i);
-      const Vector3d s(u(rng), u(rng), u(rng));
+      const Eigen::Vector3d s = creepkit::test::draw_vector3(u, rng);
       fr.position.push_back(fr.cell.to_cartesian(s));
-      fr.image.emplace_back(img(rng), img(rng), img(rng));
-      Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+      {
+        const int iz = img(rng), iy = img(rng), ix = img(rng);  // in order (GCC's order of the former arguments)
+        fr.image.emplace_back(ix, iy, iz);
+      }
+      Eigen::Quaterniond q = creepkit::test::draw_quaternion(g, rng);
       q.normalize();
       fr.orientation.push_back(q);
     }

@@ -2,6 +2,7 @@
 #include "creepkit/core/cell.hpp"
 #include "creepkit/core/strain.hpp"
 #include "support/random_rotation.hpp"
+#include "support/random_draws.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -137,7 +138,7 @@ TEST(CellCoordinates, LatticeCartesianRoundTrip) {
   std::uniform_real_distribution<double> u(-3.0, 3.0);
   const Cell c = Cell::from_h(tilted_h(rng, 0.9));
   for (int k = 0; k < 200; ++k) {
-    const Vector3d s(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d s = creepkit::test::draw_vector3(u, rng);
     EXPECT_LT((c.to_lattice(c.to_cartesian(s)) - s).norm(), 1e-14 * 10);
   }
 }
@@ -150,7 +151,7 @@ TEST(CellWrap, WrapsIntoUnitIntervalIncludingRoundingEdge) {
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> u(-100.0, 100.0);
   for (int k = 0; k < 1000; ++k) {
-    const Vector3d s(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d s = creepkit::test::draw_vector3(u, rng);
     const Vector3d ws = Cell::wrap(s);
     for (int d = 0; d < 3; ++d) {
       EXPECT_GE(ws(d), 0.0);
@@ -184,7 +185,7 @@ TEST(CellMinImage, MatchesBruteForceInTiltedCellsUpToValidityLimit) {
     const Cell c = Cell::from_h(tilted_h(rng, 0.95));
     const double half = 0.5 * c.min_width();
     for (int k = 0; k < 2000; ++k) {
-      const Vector3d ds(u(rng), u(rng), u(rng));
+      const Eigen::Vector3d ds = creepkit::test::draw_vector3(u, rng);
       const Vector3d d = c.min_image(ds);
       if (d.norm() >= half) continue;  // outside the stated validity bound
       ++checked;
@@ -205,9 +206,10 @@ TEST(CellMinImage, ExactAtTheValidityLimit) {
     const Cell c = Cell::from_h(tilted_h(rng, 0.95));
     const double half = 0.5 * c.min_width();
     for (int k = 0; k < 500; ++k) {
-      const Vector3d dir = Vector3d(n(rng), n(rng), n(rng)).normalized();
+      const Vector3d dir = creepkit::test::draw_vector3(n, rng).normalized();
       const Vector3d r = (half * (1.0 - 1e-9)) * dir;
-      const Vector3d ds = c.to_lattice(r) + Vector3d(std::round(n(rng)), std::round(n(rng)), 0.0);
+      const double ny = n(rng), nx = n(rng);  // in order (GCC's order of the former arguments)
+      const Vector3d ds = c.to_lattice(r) + Vector3d(std::round(nx), std::round(ny), 0.0);
       const Vector3d d = c.min_image(ds);
       EXPECT_LT((d - r).norm(), 1e-10);
       EXPECT_NEAR(brute_min_image(c, ds).norm(), d.norm(), 1e-12);
@@ -221,8 +223,8 @@ TEST(CellMinImage, InvariantUnderLatticeTranslations) {
   std::uniform_int_distribution<int> n(-4, 4);
   const Cell c = Cell::from_h(tilted_h(rng, 0.5));
   for (int k = 0; k < 500; ++k) {
-    const Vector3d ds(u(rng), u(rng), u(rng));
-    const Vector3d shift(n(rng), n(rng), n(rng));
+    const Eigen::Vector3d ds = creepkit::test::draw_vector3(u, rng);
+    const Eigen::Vector3d shift = creepkit::test::draw_vector3(n, rng);
     EXPECT_LT((c.min_image(ds + shift) - c.min_image(ds)).norm(), 1e-13);
     EXPECT_EQ(Cell::image_shift(ds + shift), shift);
   }

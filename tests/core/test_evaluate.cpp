@@ -4,6 +4,7 @@
 #include "creepkit/core/orientation.hpp"
 #include "creepkit/core/random_packing.hpp"
 #include "support/models.hpp"
+#include "support/random_draws.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -306,10 +307,10 @@ TEST(EvaluateConfiguration, NeighborListForcesEqualAllPairsBitwise) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> gauss(0.0, 0.04);
   for (std::size_t i = 0; i < st.size(); ++i) {
-    const Vector3d du(gauss(rng), gauss(rng), gauss(rng));
+    const Eigen::Vector3d du = creepkit::test::draw_vector3(gauss, rng);
     const Vector3d dd = du.norm() > 0.12 ? Vector3d(du * (0.12 / du.norm())) : du;
     st.s[i] = Cell::wrap(st.s[i] + st.cell.h_inv() * dd);
-    st.q[i] = apply_rotation_increment(st.q[i], Vector3d(gauss(rng), gauss(rng), gauss(rng)));
+    st.q[i] = apply_rotation_increment(st.q[i], creepkit::test::draw_vector3(gauss, rng));
   }
   ASSERT_FALSE(nl.needs_rebuild(st.cell, st.s));
   const Evaluation ev = evaluate_configuration(st, creepkit::test::octahedra(), nl);

@@ -2,6 +2,7 @@
 // consistency of wrapped and unwrapped coordinates, thread-count invariance.
 #include "creepkit/core/dynamics/heun.hpp"
 #include "creepkit/core/orientation.hpp"
+#include "support/random_draws.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -24,8 +25,8 @@ State small_state(int n, std::uint64_t seed) {
   std::vector<Vector3d> s(n);
   std::vector<Eigen::Quaterniond> q(n);
   for (int i = 0; i < n; ++i) {
-    s[i] = Vector3d(u(rng), u(rng), u(rng));
-    q[i] = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
+    s[i] = creepkit::test::draw_vector3(u, rng);
+    q[i] = creepkit::test::draw_quaternion(g, rng).normalized();
   }
   Matrix3d g0;
   g0 << 25.0, 1.0, 0.5, 1.0, 24.0, -0.3, 0.5, -0.3, 26.0;
@@ -54,8 +55,8 @@ LinearRates make_rates(const State& x, std::uint64_t seed) {
   std::normal_distribution<double> g;
   LinearRates r;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    r.target.push_back(x.s_unwrapped[i] + Vector3d(g(rng), g(rng), g(rng)));
-    r.omega.push_back(Vector3d(g(rng), g(rng), g(rng)));
+    r.target.push_back(x.s_unwrapped[i] + creepkit::test::draw_vector3(g, rng));
+    r.omega.push_back(creepkit::test::draw_vector3(g, rng));
   }
   r.g_inf = x.cell.metric() * 0.9;
   r.g_inf(0, 1) += 0.4;

@@ -2,6 +2,7 @@
 // explicit lattice images, before and after deformation and rebuilds (physics.md §1.4, §2.3).
 #include "creepkit/core/neighbor_list.hpp"
 #include "support/random_rotation.hpp"
+#include "support/random_draws.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -86,7 +87,7 @@ void expect_consistent(const NeighborList& nl) {
 std::vector<Vector3d> random_coords(std::mt19937_64& rng, int n) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<Vector3d> s(static_cast<std::size_t>(n));
-  for (auto& x : s) x = Vector3d(u(rng), u(rng), u(rng));
+  for (auto& x : s) x = creepkit::test::draw_vector3(u, rng);
   return s;
 }
 
@@ -170,7 +171,7 @@ TEST(NeighborListRebuild, ListStaysCompleteUnderShearCompressionAndNoise) {
   for (int step = 0; step < 120; ++step) {
     h = (Matrix3d::Identity() + L) * h;
     const Cell cell = Cell::from_h(h);
-    for (auto& x : s) x += cell.h_inv() * Vector3d(g(rng), g(rng), g(rng)) * 0.01;  // non-affine noise
+    for (auto& x : s) x += cell.h_inv() * creepkit::test::draw_vector3(g, rng) * 0.01;  // non-affine noise
     nl.update(cell, s);
     ASSERT_FALSE(nl.needs_rebuild(cell, s));
     // Completeness: every pair within r_c is in the list.

@@ -1,5 +1,6 @@
 // Tests of the quaternion orientation helpers (physics.md §1.3) against Eigen::AngleAxis (independent).
 #include "creepkit/core/orientation.hpp"
+#include "support/random_draws.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -14,7 +15,7 @@ using Eigen::Vector3d;
 namespace {
 Vector3d random_vector(std::mt19937_64& rng, double scale) {
   std::normal_distribution<double> n;
-  return scale * Vector3d(n(rng), n(rng), n(rng));
+  return scale * creepkit::test::draw_vector3(n, rng);
 }
 }  // namespace
 
@@ -59,7 +60,7 @@ TEST(RotationIncrement, ComposesLeftInTheLabFrameAndStaysUnit) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> n;
   for (int t = 0; t < 50; ++t) {
-    Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+    Eigen::Quaterniond q = creepkit::test::draw_quaternion(n, rng);
     q.normalize();
     const Vector3d a = random_vector(rng, 0.3);
     const Vector3d b = random_vector(rng, 0.3);

@@ -299,7 +299,8 @@ TEST(PairKernelDetection, DisjointPairsAreRejectedAndHaveZeroReferenceVolume) {
     const Quaterniond qi = creepkit_test::random_quaternion(rng);
     const Quaterniond qj = creepkit_test::random_quaternion(rng);
     std::uniform_real_distribution<double> dist(0.9, 2.0 * kR + 0.1);
-    const Vector3d d = dist(rng) * creepkit_test::random_unit(rng);
+    const Vector3d dir = creepkit_test::random_unit(rng);  // drawn first (the order GCC chose when unsequenced)
+    const Vector3d d = dist(rng) * dir;
     const PairResult r = evaluate_pair(o, qi, o, qj, d, ContactLaw{});
     const double ref = reference_overlap_volume(o, qi, o, qj, d);
     EXPECT_NEAR(r.volume, ref, 1e-12 * ref + 1e-18);

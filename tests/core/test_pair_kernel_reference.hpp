@@ -7,6 +7,7 @@
 #include "creepkit/core/contact/pair_kernel.hpp"
 #include "creepkit/core/orientation.hpp"
 #include "creepkit/core/shapes/convex_polyhedron.hpp"
+#include "support/random_draws.hpp"
 
 #include <Eigen/Dense>
 
@@ -119,14 +120,14 @@ inline double reference_overlap_volume(const creepkit::core::ConvexPolyhedron& s
 
 inline Eigen::Quaterniond random_quaternion(std::mt19937_64& rng) {
   std::normal_distribution<double> n;
-  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+  Eigen::Quaterniond q = creepkit::test::draw_quaternion(n, rng);
   q.normalize();
   return q;
 }
 
 inline Eigen::Vector3d random_unit(std::mt19937_64& rng) {
   std::normal_distribution<double> n;
-  return Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+  return creepkit::test::draw_vector3(n, rng).normalized();
 }
 
 struct RandomPair {

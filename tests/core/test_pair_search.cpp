@@ -1,6 +1,7 @@
 // Cell-list pair search against an O(N²) brute force over explicit lattice images (physics.md §1.4).
 #include "creepkit/core/pair_search.hpp"
 #include "support/random_rotation.hpp"
+#include "support/random_draws.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -75,7 +76,7 @@ Matrix3d tilted_cell(std::mt19937_64& rng, double L, double tilt) {
 std::vector<Vector3d> random_coords(std::mt19937_64& rng, int n, double spread) {
   std::uniform_real_distribution<double> u(-spread, 1.0 + spread);  // deliberately not wrapped
   std::vector<Vector3d> s(static_cast<std::size_t>(n));
-  for (auto& x : s) x = Vector3d(u(rng), u(rng), u(rng));
+  for (auto& x : s) x = creepkit::test::draw_vector3(u, rng);
   return s;
 }
 

@@ -6,6 +6,7 @@
 #include "creepkit/core/dynamics/integrator_factory.hpp"
 #include "creepkit/core/dynamics/rkc.hpp"
 #include "creepkit/core/orientation.hpp"
+#include "support/random_draws.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -30,8 +31,8 @@ State random_state(int n, std::uint64_t seed) {
   std::vector<Vector3d> s(n);
   std::vector<Eigen::Quaterniond> q(n);
   for (int i = 0; i < n; ++i) {
-    s[i] = Vector3d(u(rng), u(rng), u(rng));
-    q[i] = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized();
+    s[i] = creepkit::test::draw_vector3(u, rng);
+    q[i] = creepkit::test::draw_quaternion(g, rng).normalized();
   }
   Matrix3d g0;
   g0 << 16.0, 0.8, 0.3, 0.8, 15.0, -0.2, 0.3, -0.2, 17.0;
@@ -62,11 +63,11 @@ LinearRates linear_rates(const State& x, std::uint64_t seed, double lambda_lo, d
   std::uniform_real_distribution<double> u(0.0, 1.0);
   LinearRates r;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    r.target.push_back(x.s_unwrapped[i] + Vector3d(g(rng), g(rng), g(rng)));
+    r.target.push_back(x.s_unwrapped[i] + creepkit::test::draw_vector3(g, rng));
     Vector3d l;
     for (int k = 0; k < 3; ++k) l(k) = lambda_lo * std::pow(lambda_hi / lambda_lo, u(rng));
     r.lambda.push_back(l);
-    r.omega.push_back(Vector3d(g(rng), g(rng), g(rng)));
+    r.omega.push_back(creepkit::test::draw_vector3(g, rng));
   }
   r.lambda[0](0) = lambda_hi;
   r.lambda[0](1) = lambda_lo;
@@ -140,8 +141,8 @@ TEST_P(RkcOrder, RotationsWithQDependentAngularVelocityConvergeAtSecondOrder) {
   std::mt19937_64 rng(4);
   std::normal_distribution<double> g;
   for (std::size_t i = 0; i < x0.size(); ++i) {
-    law.u.push_back(Vector3d(g(rng), g(rng), g(rng)).normalized());
-    law.spin.push_back(0.8 * Vector3d(g(rng), g(rng), g(rng)));
+    law.u.push_back(creepkit::test::draw_vector3(g, rng).normalized());
+    law.spin.push_back(0.8 * creepkit::test::draw_vector3(g, rng));
   }
   const double T = 2.0;
   // Independent reference: Heun with a step 200 times smaller than the finest RKC step.

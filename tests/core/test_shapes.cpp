@@ -2,6 +2,7 @@
 #include "creepkit/core/shapes/convex_polyhedron.hpp"
 #include "creepkit/core/shapes/grain_geometry.hpp"
 #include "support/constants.hpp"
+#include "support/random_draws.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -83,9 +84,9 @@ TEST(OctahedronPreset, SupportFunctionIsRTimesMaxBodyComponent) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> n;
   for (int t = 0; t < 100; ++t) {
-    Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+    Eigen::Quaterniond q = creepkit::test::draw_quaternion(n, rng);
     q.normalize();
-    const Vector3d u(n(rng), n(rng), n(rng));
+    const Eigen::Vector3d u = creepkit::test::draw_vector3(n, rng);
     const auto g = creepkit::core::make_grain_geometry(o, q);
     const double expect = o.circumradius() * (q.toRotationMatrix().transpose() * u).lpNorm<Eigen::Infinity>();
     EXPECT_NEAR(g.support(u), expect, 1e-14);

@@ -4,6 +4,7 @@
 #include "creepkit/core/contact/evaluate.hpp"
 #include "creepkit/core/neighbor_list.hpp"
 #include "creepkit/core/random_packing.hpp"
+#include "support/random_draws.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -153,7 +154,7 @@ TEST(NeighborListLarge, StaysCompleteUnderDeformationAgainstBruteForce) {
   std::normal_distribution<double> g(0.0, 1.0);
   const int n = 4096;
   std::vector<Vector3d> s(n);
-  for (auto& x : s) x = Vector3d(u(rng), u(rng), u(rng));
+  for (auto& x : s) x = creepkit::test::draw_vector3(u, rng);
   Matrix3d h;
   h << 18.0, 5.0, -3.0,  //
       0.0, 17.0, 4.0,    //
@@ -168,7 +169,7 @@ TEST(NeighborListLarge, StaysCompleteUnderDeformationAgainstBruteForce) {
   for (int step = 0; step < 200; ++step) {
     h = (Matrix3d::Identity() + L) * h;
     const Cell cell = Cell::from_h(h);
-    for (auto& x : s) x = Cell::wrap(x + cell.h_inv() * Vector3d(g(rng), g(rng), g(rng)) * 0.008);
+    for (auto& x : s) x = Cell::wrap(x + cell.h_inv() * creepkit::test::draw_vector3(g, rng) * 0.008);
     nl.update(cell, s);
     if (step % 25 != 24) continue;
     std::set<std::pair<int, int>> listed;

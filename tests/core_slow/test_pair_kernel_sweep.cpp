@@ -75,7 +75,8 @@ TEST(PairKernelSweep, OctahedronPathAgreesWithGeneralPathOnManyPairs) {
   for (int k = 0; k < 20000; ++k) {
     const GrainGeometry gi = make_grain_geometry(o, creepkit_test::random_quaternion(rng));
     const GrainGeometry gj = make_grain_geometry(o, creepkit_test::random_quaternion(rng));
-    const Vector3d d = (0.9 + 0.85 * uni(rng)) * creepkit_test::random_unit(rng);
+    const Vector3d dir = creepkit_test::random_unit(rng);  // drawn first (the order GCC chose when unsequenced)
+    const Vector3d d = (0.9 + 0.85 * uni(rng)) * dir;
     const PairResult a = evaluate_pair(gi, gj, d, ContactLaw{});
     const PairResult b = evaluate_pair_general(gi, gj, d, ContactLaw{});
     ASSERT_EQ(a.volume > 0.0, b.volume > 0.0) << k;

@@ -11,6 +11,7 @@
 #include "creepkit/core/dynamics/rkc.hpp"
 #include "creepkit/core/strain.hpp"
 #include "creepkit/io/packing_file.hpp"
+#include "support/random_draws.hpp"
 
 #include <gtest/gtest.h>
 
@@ -153,8 +154,8 @@ double estimate_lambda_max(int iterations) {
   // Lattice increments scaled by 1/L so that every block is in d_p (or rad) units.
   const double inv_l = 1.0 / std::cbrt(x0.cell.volume());
   for (std::size_t i = 0; i < n; ++i) {
-    v.ds[i] = inv_l * Vector3d(g(rng), g(rng), g(rng));
-    v.theta[i] = Vector3d(g(rng), g(rng), g(rng));
+    v.ds[i] = inv_l * creepkit::test::draw_vector3(g, rng);
+    v.theta[i] = creepkit::test::draw_vector3(g, rng);
   }
   v.dg.setZero();
   auto norm = [&](const StateIncrement& d) {

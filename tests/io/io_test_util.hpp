@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the creepkit::io tests: synthetic frames with fixed seeds, temp paths.
 #include "creepkit/core/frame.hpp"
+#include "support/random_draws.hpp"
 
 #include <Eigen/Dense>
 
@@ -33,7 +34,7 @@ inline Eigen::Matrix3d random_metric(std::mt19937_64& rng, double L) {
 /// A general-gauge h: a random proper rotation times a random upper-triangular matrix.
 inline Eigen::Matrix3d random_general_h(std::mt19937_64& rng, double L) {
   std::normal_distribution<double> g(0.0, 1.0);
-  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+  Eigen::Quaterniond q = creepkit::test::draw_quaternion(g, rng);
   q.normalize();
   std::uniform_real_distribution<double> u(-0.3, 0.3);
   Eigen::Matrix3d t;
@@ -55,15 +56,18 @@ inline core::Frame random_frame(std::mt19937_64& rng, const core::Cell& cell, in
   f.cell = cell;
   f.kind = static_cast<std::uint8_t>(step % 16);
   for (int i = 0; i < n; ++i) {
-    Eigen::Vector3d s(u(rng), u(rng), u(rng));
+    Eigen::Vector3d s = creepkit::test::draw_vector3(u, rng);
     if (i % 7 == 3) s += Eigen::Vector3d(1.5, -2.25, 0.75);  // unwrapped
     f.position.push_back(cell.to_cartesian(s));
-    Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+    Eigen::Quaterniond q = creepkit::test::draw_quaternion(g, rng);
     if (i == 0) q = Eigen::Quaterniond(0.9, 0.3, -0.2, 0.25);  // asymmetric: every component distinct
     q.normalize();
     f.orientation.push_back(q);
     f.id.push_back(10 + 3 * i);
-    f.image.emplace_back(im(rng), im(rng), im(rng));
+    {
+      const int iz = im(rng), iy = im(rng), ix = im(rng);  // in order (GCC's order of the former arguments)
+      f.image.emplace_back(ix, iy, iz);
+    }
   }
   if (with_contacts) {
     std::vector<core::Contact> cs;
@@ -76,7 +80,7 @@ inline core::Frame random_frame(std::mt19937_64& rng, const core::Cell& cell, in
       c.i = i;
       c.j = j;
       c.volume = 1e-4 * u(rng);
-      c.force = Eigen::Vector3d(g(rng), g(rng), g(rng));
+      c.force = creepkit::test::draw_vector3(g, rng);
       cs.push_back(c);
     }
     f.contacts = cs;

@@ -1,5 +1,7 @@
 #pragma once
 // A uniformly random rotation for geometric tests (normalised Gaussian quaternion).
+#include "support/random_draws.hpp"
+
 #include <Eigen/Geometry>
 
 #include <random>
@@ -8,7 +10,7 @@ namespace creepkit::test {
 
 inline Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
   std::normal_distribution<double> g;
-  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+  Eigen::Quaterniond q = creepkit::test::draw_quaternion(g, rng);
   q.normalize();
   return q.toRotationMatrix();
 }
