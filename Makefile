@@ -11,9 +11,11 @@ ASAN := build/asan
 # Release build: 338 instead of 503 CPU-seconds (-33%); the test programs -27% (docs/benchmarks.md).
 CMAKE_COMMON := -G Ninja -DPython3_EXECUTABLE=/usr/bin/python3 -DCMAKE_UNITY_BUILD=ON
 # The sanitizer build compiles only what the tests labelled fast need (the apps their CLI tests run).
-# Sanitizer build: GCC, line tables only (-g1: sanitizer reports keep file:line; full debug info would
-# double the compile time, the largest part of `make test`).
-ASAN_COMPILER := -DCMAKE_CXX_COMPILER=g++ -DCMAKE_C_COMPILER=gcc
+# Sanitizer build: Clang (Debian's clang 14, with libclang-rt-14-dev for the runtimes and libomp-dev for
+# OpenMP), line tables only (-g1: sanitizer reports keep file:line; full debug info would double the compile
+# time, the largest part of `make test`). Clang builds the sanitized programs with about 28% less CPU than
+# GCC 12 (298 against 415 CPU-s, docs/benchmarks.md); the Release build stays GCC.
+ASAN_COMPILER := -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang
 ASAN_DEBUG_INFO := -g1
 FAST_TEST_TARGETS := test_core test_io test_analysis test_apps creepkit-analyze creepkit-fit creepkit-export
 

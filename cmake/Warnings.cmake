@@ -11,8 +11,13 @@ else()
   #     keeps the warning as an error, is the one that guards our own code.
   #  -Wno-error=array-bounds / stringop-overflow: the same GCC 12 + ASan instrumentation false positives
   #     on Eigen fixed-size storage and std::vector growth (GCC bugs 105762, 106297).
-  target_compile_options(creepkit_warnings INTERFACE -Werror -Wno-error=maybe-uninitialized
-                         -Wno-error=array-bounds -Wno-error=stringop-overflow)
+  #  These are GCC options (Clang, which `make test` uses for this build, rejects unknown warning options
+  #  under -Werror and needs none of them).
+  target_compile_options(creepkit_warnings INTERFACE -Werror)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(creepkit_warnings INTERFACE -Wno-error=maybe-uninitialized
+                           -Wno-error=array-bounds -Wno-error=stringop-overflow)
+  endif()
 endif()
 
 if(CREEPKIT_SANITIZE)

@@ -7,7 +7,8 @@ set -eu
 # C++ build
 PKGS="build-essential make cmake ninja-build pkg-config git
 libeigen3-dev libhdf5-dev libfftw3-dev libboost-program-options-dev nlohmann-json3-dev librandom123-dev
-libgtest-dev libgmock-dev googletest libbenchmark-dev"
+libgtest-dev libgmock-dev googletest libbenchmark-dev
+clang libclang-rt-14-dev libomp-dev"  # the sanitizer build of `make test` (Clang, its ASan/UBSan runtimes, OpenMP)
 # Tools and Python cross-checks (Debian's /usr/bin/python3, never pyenv's)
 PKGS="$PKGS hdf5-tools python3 python3-numpy python3-h5py python3-mdanalysis python3-matplotlib"
 
