@@ -96,9 +96,17 @@ TEST(ReplicatePacking, TiledPackingHasSameContactsPerGrainAndEightTimesEnergy) {
   EXPECT_EQ(b.n_contacts, 8 * a.n_contacts);
   EXPECT_NEAR(b.energy, 8.0 * a.energy, 1e-12 * b.energy);
   EXPECT_LT((b.sigma_c - a.sigma_c).norm(), 1e-11 * a.sigma_c.norm());
+  // Each pair force of a copy agrees to round-off of the pair's geometry (its separation comes from other
+  // lattice coordinates, ~1e−13 of the force at these depths), so a grain's net force agrees to that fraction
+  // of the pair forces it sums, not of the net force, which cancels part of them.
+  std::vector<double> pair_force_sum(st.size(), 0.0);
+  for (const ContactRecord& c : a.contacts) {
+    pair_force_sum[static_cast<std::size_t>(c.i)] += c.force.norm();
+    pair_force_sum[static_cast<std::size_t>(c.j)] += c.force.norm();
+  }
   for (std::size_t c = 0; c < 8; ++c)
     for (std::size_t i = 0; i < st.size(); ++i)
-      EXPECT_LT((b.force[c * st.size() + i] - a.force[i]).norm(), 1e-12 * (1e-6 + a.force[i].norm()));
+      EXPECT_LT((b.force[c * st.size() + i] - a.force[i]).norm(), 1e-12 * (1e-6 + pair_force_sum[i])) << c << " " << i;
   EXPECT_THROW((void)replicate_packing(st, 0), std::invalid_argument);
 }
 
