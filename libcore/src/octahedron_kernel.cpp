@@ -23,7 +23,6 @@ constexpr double kInvSqrt3 = 0.57735026918962576451;      // 1/√3
 constexpr double kSqrt3Up = 1.73205080756888;
 constexpr double kFaceAreaPerR2 = 0.86602540378443864676; // A_f / R² = √3/2
 constexpr double kSign[2] = {1.0, -1.0};
-constexpr int kMaxPoly = 16;  // polygon capacity: a convex face has ≤ 3 + 8 vertices (one more per plane)
 
 inline double max_abs(const Eigen::Vector3d& v) {
   return std::max(std::max(std::abs(v.x()), std::abs(v.y())), std::abs(v.z()));
@@ -77,7 +76,7 @@ bool edge_axes_separate(const Eigen::Matrix3d& rm, const Eigen::Vector3d& da, do
 // The edge×edge axis of the edges each grain turns towards the other (the edge joining the two vertices with
 // the largest |offset| components in its body frame; x = da for i, db for j — the sign of x does not
 // matter): it separates most of the pairs that only an edge×edge axis separates, so it is tried before the
-// clipping. The same arithmetic as that axis in edge_axes_separate, so the decision is the same.
+// facet construction. The same arithmetic as that axis in edge_axes_separate, so the decision is the same.
 inline int facing_edge(const Eigen::Vector3d& x) {
   const double ax = std::abs(x.x());
   const double ay = std::abs(x.y());
@@ -120,6 +119,7 @@ bool facing_edge_axis_separates(const Eigen::Matrix3d& rm, const Eigen::Vector3d
 struct Table {
   double d[6][8];           // signed distance of own vertex v to the other's plane g [d_p]
   std::uint32_t out[6];     // bit g set: d[v][g] > tol
+  std::uint32_t near[6];    // bit g set: d[v][g] ≥ −tol (out, plus the planes v lies on to tol)
   double reach[8];          // max over the OTHER's vertices of their distance to OWN plane g (other table)
   std::uint32_t reached;    // bit g set: reach[g] ≥ −tol
 };
@@ -165,18 +165,27 @@ inline std::uint32_t at_least_mask(const double* x, double lim) {
 
 // above_mask(x, kInsideTol) of one table column held in four lane pairs (planes 0–1, 2–3, 4–5, 6–7), with
 // two compare results packed per movmskps.
-inline std::uint32_t above_mask(V2 x01, V2 x23, V2 x45, V2 x67) {
+template <bool kStrict>
+inline std::uint32_t compare_mask(V2 x01, V2 x23, V2 x45, V2 x67, double lim) {
 #if defined(__SSE2__)
-  const __m128d tv = _mm_set1_pd(kInsideTol);
-  const __m128 lo = _mm_shuffle_ps(_mm_castpd_ps(_mm_cmpgt_pd(reinterpret_cast<__m128d>(x01), tv)),
-                                   _mm_castpd_ps(_mm_cmpgt_pd(reinterpret_cast<__m128d>(x23), tv)), _MM_SHUFFLE(2, 0, 2, 0));
-  const __m128 hi = _mm_shuffle_ps(_mm_castpd_ps(_mm_cmpgt_pd(reinterpret_cast<__m128d>(x45), tv)),
-                                   _mm_castpd_ps(_mm_cmpgt_pd(reinterpret_cast<__m128d>(x67), tv)), _MM_SHUFFLE(2, 0, 2, 0));
+  const __m128d tv = _mm_set1_pd(lim);
+  const auto cmp = [&](V2 x) {
+    return _mm_castpd_ps(kStrict ? _mm_cmpgt_pd(reinterpret_cast<__m128d>(x), tv)
+                                 : _mm_cmpge_pd(reinterpret_cast<__m128d>(x), tv));
+  };
+  const __m128 lo = _mm_shuffle_ps(cmp(x01), cmp(x23), _MM_SHUFFLE(2, 0, 2, 0));
+  const __m128 hi = _mm_shuffle_ps(cmp(x45), cmp(x67), _MM_SHUFFLE(2, 0, 2, 0));
   return static_cast<std::uint32_t>(_mm_movemask_ps(lo) | (_mm_movemask_ps(hi) << 4));
 #else
   const double x[8] = {x01[0], x01[1], x23[0], x23[1], x45[0], x45[1], x67[0], x67[1]};
-  return above_mask(x, kInsideTol);
+  return kStrict ? above_mask(x, lim) : at_least_mask(x, lim);
 #endif
+}
+
+// above_mask(x, kInsideTol) of one table column held in four lane pairs (planes 0–1, 2–3, 4–5, 6–7), with
+// two compare results packed per movmskps.
+inline std::uint32_t above_mask(V2 x01, V2 x23, V2 x45, V2 x67) {
+  return compare_mask<true>(x01, x23, x45, x67, kInsideTol);
 }
 
 // rot: the other's body axes in the own frame (columns); c: the other's centre in the own frame. Entry
@@ -223,6 +232,8 @@ inline void fill_table(const Eigen::Matrix3d& rot, const Eigen::Vector3d& c, dou
     store2(dm + 6, m3);
     t.out[2 * k] = above_mask(p0, p1, p2, p3);
     t.out[2 * k + 1] = above_mask(m0, m1, m2, m3);
+    t.near[2 * k] = compare_mask<false>(p0, p1, p2, p3, -kInsideTol);
+    t.near[2 * k + 1] = compare_mask<false>(m0, m1, m2, m3, -kInsideTol);
   }
 }
 
@@ -247,213 +258,335 @@ struct Side {
 
 // A barycentric point (u, v) of a face is a V2.
 
-// Sutherland–Hodgman on a barycentric polygon (u, v) with vertex distances d (inside: d ≤ tol), without
-// data-dependent branches (every candidate is written, the output index advances by the predicate). The
-// output has at most m + 1 vertices for a convex input; `q` must hold 2m + 1.
-inline int clip_uv(const V2* p, const double* d, int m, V2* q) {
-  V2 pa = p[m - 1];
-  double da = d[m - 1];
-  int ina = static_cast<int>(da <= kInsideTol);
-  int k = 0;
-  for (int b = 0; b < m; ++b) {
-    const V2 pb = p[b];
-    const double db = d[b];
-    const int inb = static_cast<int>(db <= kInsideTol);
-    // Used only when ina != inb (then da − db ≠ 0); otherwise it may be ±inf or NaN (no trap: IEEE
-    // default), and the candidate written with it is overwritten by pb at the same index.
-    const double t = da / (da - db);
-    q[k] = pa + t * (pb - pa);
-    k += ina ^ inb;
-    q[k] = pb;
-    k += inb;
-    pa = pb;
-    da = db;
-    ina = inb;
+// One facet of the own face of signs (sx, sy, sz): the triangle fan of its barycentric polygon pp[0..cnt)
+// (counter-clockwise in (u, v), cnt ≥ 3) added to the side's sums.
+inline void add_facet(const V2* pp, int cnt, double sx, double sy, double sz, double area_scale_tol, Side& side) {
+  // Triangle fan in (u, v): twice the area and twice the first moment, relative to the face.
+  const V2 p0 = pp[0];
+  const V2 p03 = 3.0 * p0;
+  V2 e = pp[1] - p0;
+  double a2 = 0.0;
+  V2 mm = V2{0.0, 0.0};
+  for (int k = 1; k + 1 < cnt; ++k) {
+    const V2 f2 = pp[k + 1] - p0;
+    const double tri = e[0] * f2[1] - e[1] * f2[0];
+    a2 += tri;
+    mm += tri * (p03 + e + f2);
+    e = f2;
   }
-  return k;
+  const double mu = mm[0] * (1.0 / 3.0);
+  const double mv = mm[1] * (1.0 / 3.0);
+  if (a2 < area_scale_tol) side.flags |= kPairNegativeFacetArea;
+  // c_f = R σ ⊙ (1 − ū − v̄, ū, v̄): first moment / (A_f R) = σ ⊙ (a2 − mu − mv, mu, mv).
+  // mom × σ written out: the products with the ±1 entries are exact, so these are the bits of the cross
+  // product (e.g. mom_y σ_z − mom_z σ_y = σ_y σ_z (mu − mv)).
+  const double w = a2 - mu - mv;
+  side.area2 += a2;
+  side.s += Eigen::Vector3d(sx * a2, sy * a2, sz * a2);
+  side.m += Eigen::Vector3d(sx * w, sy * mu, sz * mv);
+  side.t += Eigen::Vector3d((sy * sz) * (mu - mv), (sx * sz) * (mv - w), (sx * sy) * (w - mu));
+  ++side.n_facets;
 }
 
-// The bit of the first (lowest-index) largest of 8 values (no NaN).
-inline std::uint32_t first_max_bit(const double* x) {
+// ---- the overlap polyhedron from its vertices ------------------------------------------------------------
+
+// Octahedron edges: vertex a on axis k joined to vertex b on axis l > k (vertex index 2 axis + [minus]); the
+// two faces containing it (face index 4[σx<0] + 2[σy<0] + [σz<0]), and the form of its barycentric point
+// (u, v) = (λ_y, λ_z) at parameter t from a to b: (t, 0) for axes (x, y), (0, t) for (x, z), (1 − t, t)
+// for (y, z).
+struct EdgeInfo {
+  int a, b, f0, f1;
+  double u0, du, v0, dv;  // (u, v) = (u0 + t du, v0 + t dv): exact for these 0, ±1 coefficients
+};
+constexpr EdgeInfo make_edge(int k, int l, int sa, int sb) {
+  const int m = 3 - k - l;
+  const int base = (sa << (2 - k)) | (sb << (2 - l));
+  const int form = k == 0 ? (l == 1 ? 0 : 1) : 2;
+  return {2 * k + sa, 2 * l + sb, base, base | (1 << (2 - m)), form == 2 ? 1.0 : 0.0,
+          form == 0 ? 1.0 : (form == 2 ? -1.0 : 0.0), 0.0, form == 0 ? 0.0 : 1.0};
+}
+constexpr EdgeInfo kEdges[12] = {
+    make_edge(0, 1, 0, 0), make_edge(0, 1, 0, 1), make_edge(0, 1, 1, 0), make_edge(0, 1, 1, 1),
+    make_edge(0, 2, 0, 0), make_edge(0, 2, 0, 1), make_edge(0, 2, 1, 0), make_edge(0, 2, 1, 1),
+    make_edge(1, 2, 0, 0), make_edge(1, 2, 0, 1), make_edge(1, 2, 1, 0), make_edge(1, 2, 1, 1)};
+
+// A face receives at most 3 own corners, 2 ends on each of its 3 edges, 6 vertices and 2 ends on each of
+// the 12 edges of the other grain: 39 points, so the buffers cannot overflow.
+constexpr int kMaxFacePoints = 40;
+
+// The vertices of P collected per face: own faces 0–7, the other's 8–15, as barycentric (u, v) of that face.
+struct FacePoints {
+  V2 p[16][kMaxFacePoints];
+  int n[16] = {};
+  void push(int face, V2 x) { p[face][n[face]++] = x; }
+};
+
+// The faces containing vertex v (4 each).
+constexpr int kVertexFaces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 4, 5}, {2, 3, 6, 7}, {0, 2, 4, 6}, {1, 3, 5, 7}};
+
+// Bit k set for each zero byte k of x.
+inline std::uint32_t zero_bytes(std::uint64_t x) {
+  constexpr std::uint64_t k7f = 0x7f7f7f7f7f7f7f7fULL;
+  const std::uint64_t y = ~(((x & k7f) + k7f) | x | k7f);  // 0x80 in each zero byte, 0 elsewhere
+  return static_cast<std::uint32_t>(((y >> 7) * 0x0102040810204080ULL) >> 56);  // byte k's bit → bit 56 + k
+}
+
+// The edges of each face: (x, y) edge 2 sx + sy, (x, z) edge 4 + 2 sx + sz, (y, z) edge 8 + 2 sy + sz.
+constexpr std::uint32_t face_edges(int f) {
+  const int sx = (f >> 2) & 1;
+  const int sy = (f >> 1) & 1;
+  const int sz = f & 1;
+  return (1u << (2 * sx + sy)) | (1u << (4 + 2 * sx + sz)) | (1u << (8 + 2 * sy + sz));
+}
+constexpr std::uint32_t kFaceEdges[8] = {face_edges(0), face_edges(1), face_edges(2), face_edges(3),
+                                         face_edges(4), face_edges(5), face_edges(6), face_edges(7)};
+
+// Masks from a table's outside masks, eight bytes at a time: the faces that can carry a facet (reached by the
+// other grain, and no single plane of the other has all three corners outside: the faces the clipping of
+// kernel round 4 clipped), the edges whose ends are outside no common plane, the vertices inside the other.
+struct TableMasks {
+  std::uint32_t active;   // faces
+  std::uint32_t edges;    // kEdges order
+  std::uint32_t inside;   // vertices
+};
+inline TableMasks table_masks(const Table& t) {
+  const std::uint64_t o0 = t.out[0], o1 = t.out[1], o2 = t.out[2], o3 = t.out[3], o4 = t.out[4], o5 = t.out[5];
+  const std::uint64_t x01 = o0 | (o0 << 8) | (o1 << 16) | (o1 << 24);  // a of the (x, ·) edges
+  const std::uint64_t y23 = o2 | (o3 << 8) | (o2 << 16) | (o3 << 24);  // b of the (x, y) edges
+  const std::uint64_t z45 = o4 | (o5 << 8) | (o4 << 16) | (o5 << 24);  // b of the (x, z), (y, z) edges
+  const std::uint64_t y22 = o2 | (o2 << 8) | (o3 << 16) | (o3 << 24);  // a of the (y, z) edges
+  const std::uint64_t xy = x01 & y23;                                   // bytes: o_sx & o_(2+sy)
+  const std::uint64_t common = xy | ((x01 & z45) << 32);
+  TableMasks m;
+  m.edges = zero_bytes(common) | (zero_bytes((y22 & z45) | 0xFFFFFFFF00000000ULL) << 8);
+  // face f = 4 sx + 2 sy + sz: (o_sx & o_(2+sy)) & o_(4+sz)
+  const std::uint64_t ab = (xy & 0xFF) * 0x0101ULL | ((xy >> 8) & 0xFF) * 0x01010000ULL |
+                           ((xy >> 16) & 0xFF) * 0x010100000000ULL | ((xy >> 24) & 0xFF) * 0x0101000000000000ULL;
+  m.active = zero_bytes(ab & (z45 | (z45 << 32))) & t.reached;
+  m.inside = zero_bytes(o0 | (o1 << 8) | (o2 << 16) | (o3 << 24) | (o4 << 32) | (o5 << 40) | 0xFFFF000000000000ULL);
+  return m;
+}
+
+// Whether the point at t on the edge from a to b is within kInsideTol of the inside of the planes `planes`.
+inline bool inside_at(const double* da, const double* db, std::uint32_t planes, double t) {
+  for (; planes != 0; planes &= planes - 1) {
+    const int g = std::countr_zero(planes);
+    if (da[g] + t * (db[g] - da[g]) > kInsideTol) return false;
+  }
+  return true;
+}
+
+// One grain's ("own") vertices of P, each decided once and pushed into all its faces:
+// - its vertices inside the other grain (out = 0): into their 4 own faces, and into the other's faces whose
+//   planes they lie on to kInsideTol;
+// - the ends of the part of each own edge inside the other (only edges of faces that can carry a facet, and
+//   whose ends are outside no common plane): along the edge d_g(t) = (1 − t) d[a][g] + t d[b][g], the part
+//   is [t_lo, t_hi], t_lo the last entering crossing, t_hi the first exiting one; an end that is a crossing
+//   of plane g goes into the edge's two own faces, the other's face g, and the other's faces of any plane
+//   no end crosses but that the point lies on to kInsideTol. (Ends at own vertices are the first kind.)
+// A point with distances d_h to the other's planes lies in the other's face g at barycentric λ_k =
+// −(√3 / (2 R')) d_{g ⊕ bit k}: for a point on σ·x = R', the plane across the edge opposite vertex k has
+// d = −2 σ_k x_k / √3 = −2 R' λ_k / √3. `own`/`other`: face index offsets in fp; c_other = √3 / (2 R').
+inline void collect_points(const Table& t, const TableMasks& tm, double c_other, int own, int other,
+                           FacePoints& fp) {
+  static constexpr V2 kCorner[3] = {V2{0.0, 0.0}, V2{1.0, 0.0}, V2{0.0, 1.0}};
+  const std::uint32_t* near = t.near;
+  for (std::uint32_t in = tm.inside; in != 0; in &= in - 1) {
+    const int v = std::countr_zero(in);
+    const V2 c = kCorner[v >> 1];
+    for (int f : kVertexFaces[v]) fp.push(own + f, c);
+    const double* dv = t.d[v];
+    for (std::uint32_t on = near[v]; on != 0; on &= on - 1) {
+      const int g = std::countr_zero(on);
+      fp.push(other + g, V2{-c_other * dv[g ^ 2], -c_other * dv[g ^ 1]});
+    }
+  }
+  std::uint32_t edges = 0;  // edges of the faces with facets
+  for (std::uint32_t a = tm.active; a != 0; a &= a - 1) edges |= kFaceEdges[std::countr_zero(a)];
+  edges &= tm.edges;
+  for (; edges != 0; edges &= edges - 1) {
+    const EdgeInfo& e = kEdges[std::countr_zero(edges)];
+    const std::uint32_t oa = t.out[e.a];
+    const std::uint32_t ob = t.out[e.b];
+    const double* da = t.d[e.a];
+    const double* db = t.d[e.b];
+    double t_lo = 0.0;
+    double t_hi = 1.0;
+    int g_lo = -1;
+    int g_hi = -1;
+    for (std::uint32_t m = oa; m != 0; m &= m - 1) {  // entering (a outside, b inside): the last one
+      const int g = std::countr_zero(m);
+      const double tg = da[g] / (da[g] - db[g]);
+      if (g_lo < 0 || tg > t_lo) {
+        t_lo = tg;
+        g_lo = g;
+      }
+    }
+    for (std::uint32_t m = ob; m != 0; m &= m - 1) {  // exiting: the first one
+      const int g = std::countr_zero(m);
+      const double tg = da[g] / (da[g] - db[g]);
+      if (g_hi < 0 || tg < t_hi) {
+        t_hi = tg;
+        g_hi = g;
+      }
+    }
+    t_lo = std::min(t_lo, 1.0);  // a crossing within kInsideTol of an end can fall outside [0, 1]
+    t_hi = std::max(t_hi, 0.0);
+    // A part empty by the crossings (then both exist) may still have its ends inside to kInsideTol, the
+    // test of every other decision: the edge then touches the other grain, e.g. through one of its edges.
+    if (t_lo > t_hi && !(inside_at(da, db, ob, t_lo) && inside_at(da, db, oa, t_hi))) continue;
+    // Planes of the other that no end crosses but one end lies on (to kInsideTol): the point may lie on them.
+    const std::uint32_t cand = (near[e.a] | near[e.b]) & ~(oa | ob);
+    for (int end = 0; end < 2; ++end) {
+      const int g = end == 0 ? g_lo : g_hi;
+      if (g < 0) continue;
+      const double tt = end == 0 ? t_lo : t_hi;
+      const V2 uv = V2{e.u0, e.v0} + tt * V2{e.du, e.dv};
+      fp.push(own + e.f0, uv);
+      fp.push(own + e.f1, uv);
+      fp.push(other + g, V2{-c_other * (da[g ^ 2] + tt * (db[g ^ 2] - da[g ^ 2])),
+                            -c_other * (da[g ^ 1] + tt * (db[g ^ 1] - da[g ^ 1]))});
+      for (std::uint32_t on = cand; on != 0; on &= on - 1) {
+        const int h = std::countr_zero(on);
+        if (da[h] + tt * (db[h] - da[h]) < -kInsideTol) continue;
+        fp.push(other + h, V2{-c_other * (da[h ^ 2] + tt * (db[h ^ 2] - da[h ^ 2])),
+                              -c_other * (da[h ^ 1] + tt * (db[h ^ 1] - da[h ^ 1]))});
+      }
+    }
+  }
+}
+
+inline double orient(V2 a, V2 b, V2 c) {
+  const V2 e = b - a;
+  const V2 f = c - a;
+  return e[0] * f[1] - e[1] * f[0];
+}
+
+// The points of one facet (in convex position, up to duplicates and points on its edges) in
+// counter-clockwise order in (u, v). Three points: by their orientation. Four: the first three as a
+// counter-clockwise triangle, the fourth inserted after the corner that starts the edge it lies furthest
+// outside (exactly one edge has it outside, or it lies on or at the ends of one, for points in convex
+// position); needs a well-shaped first triangle. Otherwise by pseudo-angle about the mean, which keeps
+// duplicates next to each other.
+inline void order_ccw(V2* p, int n) {
+  double o = orient(p[0], p[1], p[2]);
+  if (o < 0.0) {
+    std::swap(p[1], p[2]);
+    o = -o;
+  }
+  if (n == 3) return;
+  const V2 e = p[1] - p[0];
+  const V2 f = p[2] - p[0];
+  if (n == 4 && o * o > 1e-12 * (e[0] * e[0] + e[1] * e[1]) * (f[0] * f[0] + f[1] * f[1])) {
+    const V2 x = p[3];
+    const V2 p0 = p[0];
+    const V2 p1 = p[1];
+    const V2 p2 = p[2];
+    const double o0 = orient(p0, p1, x);
+    const double o1 = orient(p1, p2, x);
+    const double o2 = orient(p2, p0, x);
+    const bool after0 = o0 <= o1 && o0 <= o2;
+    const bool after1 = !after0 && o1 <= o2;
+    p[1] = after0 ? x : p1;
+    p[2] = after0 ? p1 : (after1 ? x : p2);
+    p[3] = after0 || after1 ? p2 : x;
+    return;
+  }
+  V2 c = p[0];  // n times the mean (the pseudo-angle does not depend on the scale)
+  for (int k = 1; k < n; ++k) c += p[k];
+  const double dn = n;
+  double key[kMaxFacePoints];
+  for (int k = 0; k < n; ++k) {
+    const V2 x = dn * p[k] - c;
+    const double l1 = std::abs(x[0]) + std::abs(x[1]);
+    const double r = l1 > 0.0 ? x[0] / l1 : 1.0;
+    key[k] = x[1] >= 0.0 ? 1.0 - r : 3.0 + r;
+  }
+  for (int k = 1; k < n; ++k) {
+    const double kk = key[k];
+    const V2 pk = p[k];
+    int j = k - 1;
+    while (j >= 0 && key[j] > kk) {
+      key[j + 1] = key[j];
+      p[j + 1] = p[j];
+      --j;
+    }
+    key[j + 1] = kk;
+    p[j + 1] = pk;
+  }
+}
+
+// Bit k set iff n[k] ≥ 3, for 16 counts.
+inline std::uint32_t at_least_three_mask(const int* n) {
 #if defined(__SSE2__)
-  const __m128d x0 = _mm_load_pd(x);
-  const __m128d x1 = _mm_load_pd(x + 2);
-  const __m128d x2 = _mm_load_pd(x + 4);
-  const __m128d x3 = _mm_load_pd(x + 6);
-  const __m128d m = _mm_max_pd(_mm_max_pd(x0, x1), _mm_max_pd(x2, x3));
-  const __m128d mm = _mm_max_pd(m, _mm_unpackhi_pd(m, m));
-  const __m128d best = _mm_unpacklo_pd(mm, mm);
-  const int e = _mm_movemask_pd(_mm_cmpeq_pd(x0, best)) | (_mm_movemask_pd(_mm_cmpeq_pd(x1, best)) << 2) |
-                (_mm_movemask_pd(_mm_cmpeq_pd(x2, best)) << 4) | (_mm_movemask_pd(_mm_cmpeq_pd(x3, best)) << 6);
-  const std::uint32_t eq = static_cast<std::uint32_t>(e);
-  return eq & (0u - eq);
+  const __m128i two = _mm_set1_epi32(2);
+  std::uint32_t m = 0;
+  for (int q = 0; q < 4; ++q) {
+    const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(n + 4 * q));
+    m |= static_cast<std::uint32_t>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(x, two)))) << (4 * q);
+  }
+  return m;
 #else
-  int k = 0;
-  for (int g = 1; g < 8; ++g) k = x[g] > x[k] ? g : k;
-  return 1u << k;
+  std::uint32_t m = 0;
+  for (int k = 0; k < 16; ++k) m |= static_cast<std::uint32_t>(n[k] >= 3) << k;
+  return m;
 #endif
 }
 
-// clip_uv on the face triangle (0,0), (1,0), (0,1) with corner distances d0, d1, d2: the same vertices in
-// the same order, bit for bit (pa + t (pb − pa) with these corners is (0, 1 − t), (t, 0), (1 − t, t)),
-// without the loads and the vector arithmetic of the general loop.
-inline int clip_unit_triangle(double d0, double d1, double d2, V2* q) {
-  const int i0 = static_cast<int>(d0 <= kInsideTol);
-  const int i1 = static_cast<int>(d1 <= kInsideTol);
-  const int i2 = static_cast<int>(d2 <= kInsideTol);
-  // As in clip_uv, a t is used only on an edge whose ends are on opposite sides.
-  const double t20 = d2 / (d2 - d0);
-  const double t01 = d0 / (d0 - d1);
-  const double t12 = d1 / (d1 - d2);
-  int k = 0;
-  q[k] = V2{0.0, 1.0 - t20};
-  k += i2 ^ i0;
-  q[k] = V2{0.0, 0.0};
-  k += i0;
-  q[k] = V2{t01, 0.0};
-  k += i0 ^ i1;
-  q[k] = V2{1.0, 0.0};
-  k += i1;
-  q[k] = V2{1.0 - t12, t12};
-  k += i1 ^ i2;
-  q[k] = V2{0.0, 1.0};
-  k += i2;
-  return k;
-}
-
-// Clips the 8 faces of the own grain by the other's planes. `coplanar_rule`: apply the same-normal coplanar
-// rule (for j's faces; `rot` = i's axes in j's frame, for the normals).
-void clip_side(const Table& t, bool coplanar_rule, const Eigen::Matrix3d& rot, double r_own, Side& side) {
-  std::uint32_t on[6];  // read only if any_on
-  bool any_on = false;
-  if (coplanar_rule) {
-    if (TableMap(&t.d[0][0]).cwiseAbs().minCoeff() <= kInsideTol) {
-      any_on = true;
-      for (int v = 0; v < 6; ++v) {
-        std::uint32_t mask = 0;
-        for (int g = 0; g < 8; ++g) mask |= std::abs(t.d[v][g]) <= kInsideTol ? 1u << g : 0u;
-        on[v] = mask;
-      }
+// Both grains' facets from the vertices of P = i ∩ j, each computed once (in its own grain's table) and
+// pushed into the (up to four) faces it lies on; each face's points ordered counter-clockwise and summed
+// by the triangle fan. The same-normal coplanar rule (§2.4) skips j's faces that lie on a plane of i with
+// the same outward normal.
+void facets_from_vertices(const Table& ti, const Table& tj, const Eigen::Matrix3d& rmt, double R, double Rj,
+                          Side& si, Side& sj) {
+  FacePoints fp;
+  constexpr double kHalfSqrt3 = 0.86602540378443864676;
+  const TableMasks mi = table_masks(ti);
+  const TableMasks mj = table_masks(tj);
+  const std::uint32_t active_i = mi.active;
+  std::uint32_t active_j = mj.active;
+  collect_points(ti, mi, kHalfSqrt3 / Rj, 0, 8, fp);
+  collect_points(tj, mj, kHalfSqrt3 / R, 8, 0, fp);
+  std::uint32_t any_on_j = 0;  // a vertex of j within kInsideTol of a plane of i
+  for (int v = 0; v < 6; ++v) any_on_j |= tj.near[v] & ~tj.out[v];
+  // j's faces skipped by the coplanar rule: all three corners within kInsideTol of one plane of i whose
+  // normal points the same way.
+  if (any_on_j != 0) {
+    std::uint32_t on[6];
+    for (int v = 0; v < 6; ++v) {
+      std::uint32_t mask = 0;
+      for (int g = 0; g < 8; ++g) mask |= std::abs(tj.d[v][g]) <= kInsideTol ? 1u << g : 0u;
+      on[v] = mask;
     }
-  }
-  // Faces to clip: the other grain reaches the face plane and no single plane has the face outside.
-  std::uint32_t active = 0;
-  {
-    const std::uint32_t ab[4] = {t.out[0] & t.out[2], t.out[0] & t.out[3], t.out[1] & t.out[2], t.out[1] & t.out[3]};
-    for (int f = 0; f < 8; ++f) {
-      const std::uint32_t outside = ab[f >> 1] & t.out[4 + (f & 1)];  // corners v0, v1 | v2 of face f
-      active |= static_cast<std::uint32_t>(outside == 0) << f;
-    }
-  }
-  active &= t.reached;
-  // The primary plane: the other's plane the own grain penetrates least deeply (largest minimum vertex
-  // distance). At small overlaps it is the plane that cuts the faces down to the overlap, so it is clipped
-  // first and the other planes of a face then mostly find nothing outside them (the cheap n_in == cnt path).
-  std::uint32_t primary_bit = 0;
-  {
-    alignas(16) double depth[8];
-    Eigen::Map<Eigen::Matrix<double, 8, 1>> depth_map(depth);
-    depth_map = TableMap(&t.d[0][0]).rowwise().minCoeff();
-    primary_bit = first_max_bit(depth);
-  }
-  constexpr int kBuf = 2 * kMaxPoly + 1;
-  const double area_scale_tol = -1e-12 / (kFaceAreaPerR2 * r_own * r_own);
-  for (; active != 0; active &= active - 1) {
-    const int f = std::countr_zero(active);
-    const int v0 = (f >> 2) & 1;
-    const int v1 = 2 + ((f >> 1) & 1);
-    const int v2 = 4 + (f & 1);
-    const double sx = kSign[(f >> 2) & 1];
-    const double sy = kSign[(f >> 1) & 1];
-    const double sz = kSign[f & 1];
-    if (any_on) {
-      const std::uint32_t all_on = on[v0] & on[v1] & on[v2];
-      bool skip = false;
-      for (std::uint32_t mask = all_on; mask != 0; mask &= mask - 1) {
+    std::uint32_t skip = 0;
+    for (std::uint32_t faces = active_j; faces != 0; faces &= faces - 1) {
+      const int f = std::countr_zero(faces);
+      const int v0 = (f >> 2) & 1;
+      const int v1 = 2 + ((f >> 1) & 1);
+      const int v2 = 4 + (f & 1);
+      for (std::uint32_t mask = on[v0] & on[v1] & on[v2]; mask != 0; mask &= mask - 1) {
         const int g = std::countr_zero(mask);
-        // the other's normal of face g in the own frame, up to the factor 1/√3
         const double gx = (g & 4) ? -1.0 : 1.0;
         const double gy = (g & 2) ? -1.0 : 1.0;
         const double gz = (g & 1) ? -1.0 : 1.0;
-        const Eigen::Vector3d ng = gx * rot.col(0) + gy * rot.col(1) + gz * rot.col(2);
-        if (sx * ng.x() + sy * ng.y() + sz * ng.z() > 0.0) skip = true;
-      }
-      if (skip) {
-        side.flags |= kPairCoplanarFaceSkipped;
-        continue;
+        const Eigen::Vector3d ng = gx * rmt.col(0) + gy * rmt.col(1) + gz * rmt.col(2);
+        if (kSign[(f >> 2) & 1] * ng.x() + kSign[(f >> 1) & 1] * ng.y() + kSign[f & 1] * ng.z() > 0.0)
+          skip |= 1u << f;
       }
     }
-    // The face as the barycentric triangle (0,0), (1,0), (0,1) (corners v0, v1, v2), clipped by every plane
-    // it straddles; a plane is linear in (u, v) with the corner distances as coefficients.
-    V2 buf[2][kBuf];
-    double dd[kBuf];
-    int cnt = 3;
-    int cur = 0;
-    std::uint32_t mask = t.out[v0] | t.out[v1] | t.out[v2];
-    if (mask == 0) {  // the whole face is inside the other grain
-      buf[0][0] = V2{0.0, 0.0};
-      buf[0][1] = V2{1.0, 0.0};
-      buf[0][2] = V2{0.0, 1.0};
-    } else {
-      // The first plane (the primary one if the face straddles it, else the lowest): the corner distances
-      // are the table entries themselves (one is outside).
-      const std::uint32_t first = (mask & primary_bit) != 0 ? primary_bit : (mask & (0u - mask));
-      const int g = std::countr_zero(first);
-      cnt = clip_unit_triangle(t.d[v0][g], t.d[v1][g], t.d[v2][g], buf[1]);
-      cur = 1;
-      mask ^= first;
-    }
-    for (; mask != 0 && cnt >= 3; mask &= mask - 1) {
-      if (cnt > kMaxPoly) {
-        side.flags |= kPairPolygonOverflow;
-        cnt = 0;
-        break;
-      }
-      const int g = std::countr_zero(mask);
-      const double w0 = t.d[v0][g];
-      const double du = t.d[v1][g] - w0;
-      const double dv = t.d[v2][g] - w0;
-      const V2* pc = buf[cur];
-      int n_in = 0;
-      for (int k = 0; k < cnt; ++k) {
-        dd[k] = w0 + du * pc[k][0] + dv * pc[k][1];
-        n_in += static_cast<int>(dd[k] <= kInsideTol);
-      }
-      if (n_in == cnt) continue;  // an earlier clip already removed the part outside this plane
-      if (n_in == 0) {  // all outside: the face ends empty (as clip_uv would find)
-        cnt = 0;
-        break;
-      }
-      cnt = clip_uv(pc, dd, cnt, buf[1 - cur]);
-      cur = 1 - cur;
-    }
-    if (cnt < 3) continue;
-    // Triangle fan in (u, v): twice the area and twice the first moment, relative to the face.
-    const V2* pp = buf[cur];
-    const V2 p0 = pp[0];
-    const V2 p03 = 3.0 * p0;
-    V2 e = pp[1] - p0;
-    double a2 = 0.0;
-    V2 mm = V2{0.0, 0.0};
-    for (int k = 1; k + 1 < cnt; ++k) {
-      const V2 f2 = pp[k + 1] - p0;
-      const double tri = e[0] * f2[1] - e[1] * f2[0];
-      a2 += tri;
-      mm += tri * (p03 + e + f2);
-      e = f2;
-    }
-    const double mu = mm[0] * (1.0 / 3.0);
-    const double mv = mm[1] * (1.0 / 3.0);
-    if (a2 < area_scale_tol) side.flags |= kPairNegativeFacetArea;
-    // c_f = R σ ⊙ (1 − ū − v̄, ū, v̄): first moment / (A_f R) = σ ⊙ (a2 − mu − mv, mu, mv).
-    // mom × σ written out: the products with the ±1 entries are exact, so these are the bits of the cross
-    // product (e.g. mom_y σ_z − mom_z σ_y = σ_y σ_z (mu − mv)).
-    const double w = a2 - mu - mv;
-    side.area2 += a2;
-    side.s += Eigen::Vector3d(sx * a2, sy * a2, sz * a2);
-    side.m += Eigen::Vector3d(sx * w, sy * mu, sz * mv);
-    side.t += Eigen::Vector3d((sy * sz) * (mu - mv), (sx * sz) * (mv - w), (sx * sy) * (w - mu));
-    ++side.n_facets;
+    if (skip != 0) sj.flags |= kPairCoplanarFaceSkipped;
+    active_j &= ~skip;
+  }
+  std::uint32_t faces = active_i | (active_j << 8);
+  faces &= at_least_three_mask(fp.n);
+  const double tol_i = -1e-12 / (kFaceAreaPerR2 * R * R);
+  const double tol_j = -1e-12 / (kFaceAreaPerR2 * Rj * Rj);
+  for (; faces != 0; faces &= faces - 1) {
+    const int face = std::countr_zero(faces);
+    const int f = face & 7;
+    order_ccw(fp.p[face], fp.n[face]);
+    add_facet(fp.p[face], fp.n[face], kSign[(f >> 2) & 1], kSign[(f >> 1) & 1], kSign[f & 1],
+              face < 8 ? tol_i : tol_j, face < 8 ? si : sj);
   }
 }
 
@@ -505,8 +638,8 @@ void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matr
   // Overlap is certain (no separating axis can exist) if a point lies inside both grains: on the centre
   // segment (t ≤ R/‖da‖₁ inside i, 1 − t ≤ Rj/‖db‖₁ inside j), or a vertex of either grain; then the
   // remaining face axes are skipped. Otherwise the face axes, the facing edge×edge axis, and — only after
-  // the clipping found no overlap (V > 0 proves there is none to find: most uncertain pairs overlap, and the
-  // clipping is needed for them anyway) — all edge×edge axes decide.
+  // the facets found no overlap (V > 0 proves there is none to find: most uncertain pairs overlap, and the
+  // facets are needed for them anyway) — all edge×edge axes decide.
   bool certain = R * l1b + Rj * l1a > (1.0 + 1e-12) * l1a * l1b;
   for (int k = 0; k < 3 && !certain; ++k) {
     const Eigen::Vector3d ck = Rj * rm.col(k);
@@ -558,8 +691,7 @@ void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matr
   fill_reach(ti, tj);
   Side si;
   Side sj;
-  clip_side(ti, false, rmt, R, si);
-  clip_side(tj, true, rmt, Rj, sj);
+  facets_from_vertices(ti, tj, rmt, R, Rj, si, sj);
   r.flags |= si.flags | sj.flags;
   r.n_facets = si.n_facets + sj.n_facets;
   if (r.n_facets == 0) {

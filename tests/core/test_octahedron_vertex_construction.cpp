@@ -1,9 +1,8 @@
-// The octahedron kernel (contact/octahedron_kernel.hpp) where the overlap polyhedron's vertices are hard to
-// get right: random pairs at small and large depths, and near-degenerate pairs where four or more planes
-// meet at a vertex of the overlap (aligned faces, an edge parallel to a face, a vertex on an edge), each
-// against the general clipping path (any convex polyhedra, lab frame). Written for the construction of
-// the facets from the vertices of the overlap polyhedron (kernel round 5, docs/benchmarks.md; not landed);
-// the clipping kernel passes it as well.
+// The octahedron kernel's facets from the vertices of the overlap polyhedron (kernel round 5,
+// contact/octahedron_kernel.hpp): random pairs at small and large depths, and near-degenerate pairs where
+// four or more planes meet at a vertex of the overlap (aligned faces, an edge parallel to a face, a vertex
+// on an edge), each against the general clipping path (any convex polyhedra, lab frame), which shares no
+// code with it.
 #include "creepkit/core/contact/octahedron_kernel.hpp"
 #include "creepkit/core/contact/pair_kernel.hpp"
 #include "creepkit/core/shapes/convex_polyhedron.hpp"

@@ -11,13 +11,18 @@
 // Algorithm: circumsphere reject; separating-axis test in i's body frame: the face of each grain that faces
 // the other (with a √3 bound first that needs no rotation product), then — unless a point common to both
 // grains is found — the other face axes and the edge×edge axis of the two facing edges; the remaining
-// edge×edge axes only if the clipping finds no overlap. Then each grain's 8 triangular faces are clipped, in
-// that grain's OWN body frame, by the other grain's 8 planes. A face point is R σ ⊙ u with barycentric u
-// (u ≥ 0, Σu = 1), so a plane is linear in u with coefficients the corner distances (a precomputed 6×8
-// vertex–plane table per grain, built in SSE2-width packets); the clipping runs on 2-D barycentric polygons
-// (fixed-size stack arrays, ≤ 11 vertices), culling faces outside one plane, faces the other grain does not
-// reach, and clipping only by the planes a face straddles. Inside: signed distance ≤ 1e−14 d_p. A face of j
-// coplanar (to 1e−14 d_p) with a face of i of the same outward normal is skipped (kPairCoplanarFaceSkipped).
+// edge×edge axes only if the facet construction finds no overlap. Then the facets of both grains come from
+// the vertices of the overlap polyhedron P = i ∩ j, each computed once from a precomputed 6×8 vertex–plane
+// distance table per grain (own vertices against the other's planes, in the own body frame, built in
+// SSE2-width packets): the own vertices inside the other, and the ends of the part of each own edge inside
+// the other (the last entering and first exiting crossing of the other's planes along the edge, where the
+// distances are linear). A point goes into every face it lies on, as barycentric (u, v) of that face (a
+// face point is R σ ⊙ (1 − u − v, u, v); a point on the other's plane σ·x = R' has λ_k = −(√3/(2R')) times
+// its distance to the plane across the edge opposite vertex k). Each face's points are ordered
+// counter-clockwise (orientation; insertion of a fourth; pseudo-angle about the mean) and summed by the
+// triangle fan, only on faces the other grain reaches and that no single plane has outside. Inside: signed
+// distance ≤ 1e−14 d_p, decided once per point. A face of j coplanar (to 1e−14 d_p) with a face of i of the
+// same outward normal is skipped (kPairCoplanarFaceSkipped).
 // V = (1/3) Σ_f a_f (r_in,f − n_f·o) with o the area-weighted centroid of the overlap surface.
 // Never throws; flags as PairResult::flags.
 #include "creepkit/core/contact/contact_type.hpp"
