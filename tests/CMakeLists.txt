@@ -57,9 +57,25 @@ function(creepkit_test_exe name dir label)
   endif()
   if(CREEPKIT_SANITIZE)
     # Under the sanitizers every process start costs ~1 s (shadow memory, interceptors): run each test
-    # program once, all its tests in one process, instead of one process per test.
-    add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    set_tests_properties(${name} PROPERTIES LABELS ${label})
+    # program once, all its tests in one process, instead of one process per test. test_core alone takes
+    # longer than the other three together (45 against 21 s with Clang), so it runs as three GoogleTest
+    # shards (GTEST_TOTAL_SHARDS / GTEST_SHARD_INDEX: every third test each; measured alone 17, 14 and
+    # 9 s), started first (COST) so that `ctest -j2` keeps both cores busy: about 31 s instead of 45.
+    set(_shards 1)
+    if(name STREQUAL "test_core")
+      set(_shards 3)
+    endif()
+    if(_shards EQUAL 1)
+      add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+      set_tests_properties(${name} PROPERTIES LABELS ${label})
+    else()
+      math(EXPR _last "${_shards} - 1")
+      foreach(_k RANGE ${_last})
+        add_test(NAME ${name}_shard${_k} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+        set_tests_properties(${name}_shard${_k} PROPERTIES LABELS ${label} COST 100
+                             ENVIRONMENT "GTEST_TOTAL_SHARDS=${_shards};GTEST_SHARD_INDEX=${_k}")
+      endforeach()
+    endif()
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label}
                          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
