@@ -1,4 +1,5 @@
 #include "creepkit/analysis/correlation_field.hpp"
+#include "creepkit/analysis/statistics.hpp"
 
 #include <cmath>
 #include <limits>
@@ -12,15 +13,13 @@ FieldMoments field_moments(std::span<const double> gamma, std::span<const std::u
     throw std::invalid_argument("field_moments: " + std::to_string(gamma.size()) + " field values but " +
                                 std::to_string(valid.size()) + " mask entries");
   FieldMoments m;
-  double sum = 0.0;
   for (std::size_t i = 0; i < gamma.size(); ++i)
     if (valid[i]) {
-      sum += gamma[i];
       m.finite = m.finite && std::isfinite(gamma[i]);
       ++m.n;
     }
   if (m.n == 0) return m;
-  m.mean = sum / static_cast<double>(m.n);
+  m.mean = masked_mean(gamma, valid);  // statistics.hpp: the same sum in index order
   double m2 = 0.0;
   for (std::size_t i = 0; i < gamma.size(); ++i)
     if (valid[i]) {
