@@ -260,6 +260,25 @@ struct Side {
 
 // One facet of the own face of signs (sx, sy, sz): the triangle fan of its barycentric polygon pp[0..cnt)
 // (counter-clockwise in (u, v), cnt ≥ 3) added to the side's sums.
+// Twice a facet's area a2 and twice its first moment mm (barycentric, relative to the face) added to the
+// side's sums for the own face of signs (sx, sy, sz).
+inline void add_to_side(double a2, V2 mm, double sx, double sy, double sz, double area_scale_tol, Side& side) {
+  const double mu = mm[0] * (1.0 / 3.0);
+  const double mv = mm[1] * (1.0 / 3.0);
+  if (a2 < area_scale_tol) side.flags |= kPairNegativeFacetArea;
+  // c_f = R σ ⊙ (1 − ū − v̄, ū, v̄): first moment / (A_f R) = σ ⊙ (a2 − mu − mv, mu, mv).
+  // mom × σ written out: the products with the ±1 entries are exact, so these are the bits of the cross
+  // product (e.g. mom_y σ_z − mom_z σ_y = σ_y σ_z (mu − mv)).
+  const double w = a2 - mu - mv;
+  side.area2 += a2;
+  side.s += Eigen::Vector3d(sx * a2, sy * a2, sz * a2);
+  side.m += Eigen::Vector3d(sx * w, sy * mu, sz * mv);
+  side.t += Eigen::Vector3d((sy * sz) * (mu - mv), (sx * sz) * (mv - w), (sx * sy) * (w - mu));
+  ++side.n_facets;
+}
+
+// One facet of the own face of signs (sx, sy, sz): the triangle fan of its barycentric polygon pp[0..cnt)
+// (counter-clockwise in (u, v), cnt ≥ 3) added to the side's sums.
 inline void add_facet(const V2* pp, int cnt, double sx, double sy, double sz, double area_scale_tol, Side& side) {
   // Triangle fan in (u, v): twice the area and twice the first moment, relative to the face.
   const V2 p0 = pp[0];
@@ -274,18 +293,21 @@ inline void add_facet(const V2* pp, int cnt, double sx, double sy, double sz, do
     mm += tri * (p03 + e + f2);
     e = f2;
   }
-  const double mu = mm[0] * (1.0 / 3.0);
-  const double mv = mm[1] * (1.0 / 3.0);
-  if (a2 < area_scale_tol) side.flags |= kPairNegativeFacetArea;
-  // c_f = R σ ⊙ (1 − ū − v̄, ū, v̄): first moment / (A_f R) = σ ⊙ (a2 − mu − mv, mu, mv).
-  // mom × σ written out: the products with the ±1 entries are exact, so these are the bits of the cross
-  // product (e.g. mom_y σ_z − mom_z σ_y = σ_y σ_z (mu − mv)).
-  const double w = a2 - mu - mv;
-  side.area2 += a2;
-  side.s += Eigen::Vector3d(sx * a2, sy * a2, sz * a2);
-  side.m += Eigen::Vector3d(sx * w, sy * mu, sz * mv);
-  side.t += Eigen::Vector3d((sy * sz) * (mu - mv), (sx * sz) * (mv - w), (sx * sy) * (w - mu));
-  ++side.n_facets;
+  add_to_side(a2, mm, sx, sy, sz, area_scale_tol, side);
+}
+
+// A facet of three points in either orientation: the fan of add_facet after order_ccw (the same bits),
+// without the branch on the orientation.
+inline void add_triangle(const V2* pp, double sx, double sy, double sz, double area_scale_tol, Side& side) {
+  const V2 p0 = pp[0];
+  const V2 e = pp[1] - p0;
+  const V2 f = pp[2] - p0;
+  const double tri = e[0] * f[1] - e[1] * f[0];
+  const bool cw = tri < 0.0;
+  const V2 first = cw ? f : e;
+  const V2 second = cw ? e : f;
+  const double a2 = std::abs(tri);
+  add_to_side(a2, a2 * (3.0 * p0 + first + second), sx, sy, sz, area_scale_tol, side);
 }
 
 // ---- the overlap polyhedron from its vertices ------------------------------------------------------------
@@ -533,12 +555,103 @@ inline std::uint32_t at_least_three_mask(const int* n) {
 #endif
 }
 
+// One grain's facets suffice when all of the other grain's facets lie on planes through one point q of
+// that grain (docs/contact-model.md, "One grain's facets"). The flats through faces that share a vertex:
+// case 0 no face (any q), 1–8 one face, 9–20 the edge of two adjacent faces, 21–26 a vertex (two faces
+// that share only it, or three or four around it); −1 for faces that share no vertex. For each, the
+// orthogonal projection y ↦ P y + R o onto the flat, R the circumradius (body frame, entries 0, ±1/3, ±1/2, ±2/3, 1).
+struct Flat {
+  double p[3][3];
+  double o[3];
+};
+struct FlatTables {
+  std::int8_t of_mask[256];
+  Flat flat[27];
+  int n_edges;
+};
+constexpr FlatTables make_flat_tables() {
+  FlatTables t{};
+  constexpr std::uint32_t kAround[6] = {0x0Fu, 0xF0u, 0x33u, 0xCCu, 0x55u, 0xAAu};  // faces at vertex v
+  const auto sign = [](int f, int k) { return ((f >> (2 - k)) & 1) ? -1.0 : 1.0; };
+  // case 0: the identity
+  for (int k = 0; k < 3; ++k) t.flat[0].p[k][k] = 1.0;
+  for (int f = 0; f < 8; ++f) {  // the plane σ·y = R: P = I − σσᵀ/3, o = σ/3
+    Flat& x = t.flat[1 + f];
+    for (int k = 0; k < 3; ++k) {
+      for (int l = 0; l < 3; ++l) x.p[k][l] = (k == l ? 1.0 : 0.0) - sign(f, k) * sign(f, l) / 3.0;
+      x.o[k] = sign(f, k) / 3.0;
+    }
+  }
+  int edges = 0;
+  for (int mask = 0; mask < 256; ++mask) {
+    int n = 0;
+    for (int f = 0; f < 8; ++f) n += (mask >> f) & 1;
+    int vertex = -1;
+    for (int v = 5; v >= 0; --v)
+      if ((static_cast<std::uint32_t>(mask) & ~kAround[v]) == 0) vertex = v;
+    std::int8_t c = -1;
+    if (n == 0) {
+      c = 0;
+    } else if (n == 1) {
+      for (int f = 0; f < 8; ++f)
+        if (mask == (1 << f)) c = static_cast<std::int8_t>(1 + f);
+    } else if (vertex >= 0) {
+      int f0 = 0;
+      while (!((mask >> f0) & 1)) ++f0;
+      const int x = mask & ~(1 << f0);
+      const int f1 = x == 0 ? f0 : [&] { int g = 0; while (!((x >> g) & 1)) ++g; return g; }();
+      const int diff = f0 ^ f1;
+      if (n == 2 && (diff == 1 || diff == 2 || diff == 4)) {
+        // Adjacent faces, differing in the sign of axis m: the edge joins a = σ_k e_k and b = σ_l e_l;
+        // P = (b − a)(b − a)ᵀ/2, o = (a + b)/2.
+        const int m = diff == 4 ? 0 : (diff == 2 ? 1 : 2);
+        const int k = m == 0 ? 1 : 0;
+        const int l = m == 2 ? 1 : 2;
+        double w[3] = {0.0, 0.0, 0.0};
+        w[k] = -sign(f0, k);
+        w[l] = sign(f0, l);
+        const int e = edges++;
+        Flat& fl = t.flat[9 + e];
+        for (int r = 0; r < 3; ++r) {
+          for (int q = 0; q < 3; ++q) fl.p[r][q] = 0.5 * w[r] * w[q];
+          fl.o[r] = 0.5 * w[r] + (r == k ? sign(f0, k) : 0.0);  // (a + b)/2 = a + w/2
+        }
+        c = static_cast<std::int8_t>(9 + e);
+      } else {
+        c = static_cast<std::int8_t>(21 + vertex);  // P = 0, o = the vertex
+      }
+    }
+    t.of_mask[mask] = c;
+  }
+  for (int v = 0; v < 6; ++v) t.flat[21 + v].o[v >> 1] = (v & 1) ? -1.0 : 1.0;
+  t.n_edges = edges;
+  return t;
+}
+constexpr FlatTables kFlats = make_flat_tables();
+static_assert(kFlats.n_edges == 12);
+
+// The projection of y onto flat c, for an octahedron of circumradius R (its body frame).
+inline Eigen::Vector3d onto_flat(int c, const Eigen::Vector3d& y, double R) {
+  const Flat& f = kFlats.flat[c];
+  return Eigen::Vector3d(f.p[0][0] * y.x() + f.p[0][1] * y.y() + f.p[0][2] * y.z() + R * f.o[0],
+                         f.p[1][0] * y.x() + f.p[1][1] * y.y() + f.p[1][2] * y.z() + R * f.o[1],
+                         f.p[2][0] * y.x() + f.p[2][1] * y.y() + f.p[2][2] * y.z() + R * f.o[2]);
+}
+
+// Which grains' facets facets_from_vertices formed: both, or one; then `flat` is the flat (kFlats) of the
+// other grain's faces with facets.
+struct FacetChoice {
+  bool both = true;
+  bool skip_i = false;  // (if not both) i's facets not formed; else j's
+  int flat = 0;
+};
+
 // Both grains' facets from the vertices of P = i ∩ j, each computed once (in its own grain's table) and
 // pushed into the (up to four) faces it lies on; each face's points ordered counter-clockwise and summed
 // by the triangle fan. The same-normal coplanar rule (§2.4) skips j's faces that lie on a plane of i with
 // the same outward normal.
-void facets_from_vertices(const Table& ti, const Table& tj, const Eigen::Matrix3d& rmt, double R, double Rj,
-                          Side& si, Side& sj) {
+FacetChoice facets_from_vertices(const Table& ti, const Table& tj, const Eigen::Matrix3d& rmt, double R, double Rj,
+                                 Side& si, Side& sj) {
   FacePoints fp;
   constexpr double kHalfSqrt3 = 0.86602540378443864676;
   const TableMasks mi = table_masks(ti);
@@ -579,15 +692,40 @@ void facets_from_vertices(const Table& ti, const Table& tj, const Eigen::Matrix3
   }
   std::uint32_t faces = active_i | (active_j << 8);
   faces &= at_least_three_mask(fp.n);
+  // One grain's facets when the other's all lie on one flat (kFlats); not i's when a face of j was skipped by
+  // the coplanar rule (P's surface on that plane is i's face), and only when the formed grain has facets.
+  // When both qualify, the grain with more facets is the one not formed.
+  const std::uint32_t fi = faces & 0xFFu;
+  const std::uint32_t fj = faces >> 8;
+  const int ci = kFlats.of_mask[fi];
+  const int cj = kFlats.of_mask[fj];
+  const bool ok_i = ci >= 0 && fj != 0 && (sj.flags & kPairCoplanarFaceSkipped) == 0;
+  const bool ok_j = cj >= 0 && fi != 0;
+  const bool skip_i = ok_i && (!ok_j || std::popcount(fi) >= std::popcount(fj));
+  const bool skip_j = !skip_i && ok_j;
+  FacetChoice choice;
+  choice.both = !(skip_i || skip_j);
+  choice.skip_i = skip_i;
+  choice.flat = skip_i ? ci : cj;
+  si.n_facets = skip_i ? std::popcount(fi) : 0;
+  sj.n_facets = skip_j ? std::popcount(fj) : 0;
+  faces &= (skip_i ? 0xFF00u : 0xFFFFu) & (skip_j ? 0x00FFu : 0xFFFFu);
   const double tol_i = -1e-12 / (kFaceAreaPerR2 * R * R);
   const double tol_j = -1e-12 / (kFaceAreaPerR2 * Rj * Rj);
   for (; faces != 0; faces &= faces - 1) {
     const int face = std::countr_zero(faces);
     const int f = face & 7;
-    order_ccw(fp.p[face], fp.n[face]);
-    add_facet(fp.p[face], fp.n[face], kSign[(f >> 2) & 1], kSign[(f >> 1) & 1], kSign[f & 1],
-              face < 8 ? tol_i : tol_j, face < 8 ? si : sj);
+    const int cnt = fp.n[face];
+    const double tol = face < 8 ? tol_i : tol_j;
+    Side& side = face < 8 ? si : sj;
+    if (cnt == 3) {
+      add_triangle(fp.p[face], kSign[(f >> 2) & 1], kSign[(f >> 1) & 1], kSign[f & 1], tol, side);
+    } else {
+      order_ccw(fp.p[face], cnt);
+      add_facet(fp.p[face], cnt, kSign[(f >> 2) & 1], kSign[(f >> 1) & 1], kSign[f & 1], tol, side);
+    }
   }
+  return choice;
 }
 
 // The result of a pair separated by an edge×edge axis (in place: one named result keeps NRVO).
@@ -691,7 +829,7 @@ void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matr
   fill_reach(ti, tj);
   Side si;
   Side sj;
-  facets_from_vertices(ti, tj, rmt, R, Rj, si, sj);
+  const FacetChoice choice = facets_from_vertices(ti, tj, rmt, R, Rj, si, sj);
   r.flags |= si.flags | sj.flags;
   r.n_facets = si.n_facets + sj.n_facets;
   if (r.n_facets == 0) {
@@ -702,26 +840,52 @@ void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matr
   // Back to physical units (i's quantities in i's frame, j's in j's frame).
   const double afi = kFaceAreaPerR2 * R * R;
   const double afj = kFaceAreaPerR2 * Rj * Rj;
-  const double area_i = afi * si.area2;
-  const double area_j = afj * sj.area2;
-  const Eigen::Vector3d s_i = (afi * kInvSqrt3) * si.s;
-  const Eigen::Vector3d s_j = (afj * kInvSqrt3) * sj.s;
-  const Eigen::Vector3d m_i = (afi * R) * si.m;
-  const Eigen::Vector3d m_j = (afj * Rj) * sj.m;
-  const Eigen::Vector3d t_i = (afi * R * kInvSqrt3) * si.t;
-  const Eigen::Vector3d t_j = (afj * Rj * kInvSqrt3) * sj.t;
-  const double area = area_i + area_j;
-  if (!(area > 0.0)) {
-    if (edge_separated()) separated_result(r);
-    return;
+  double v;
+  double area;
+  if (choice.both) {
+    const double area_i = afi * si.area2;
+    const double area_j = afj * sj.area2;
+    const Eigen::Vector3d s_i = (afi * kInvSqrt3) * si.s;
+    const Eigen::Vector3d s_j = (afj * kInvSqrt3) * sj.s;
+    const Eigen::Vector3d m_i = (afi * R) * si.m;
+    const Eigen::Vector3d m_j = (afj * Rj) * sj.m;
+    area = area_i + area_j;
+    if (!(area > 0.0)) {
+      if (edge_separated()) separated_result(r);
+      return;
+    }
+    // o: area-weighted centroid of the overlap surface (i's frame), then in j's frame.
+    const Eigen::Vector3d o = (m_i + rm * m_j + area_j * da) / area;
+    const Eigen::Vector3d oj = rmt * o - db;
+    v = (rin_i * area_i - s_i.dot(o) + rin_j * area_j - s_j.dot(oj)) / 3.0;
+    r.s_i.noalias() = qi * s_i;
+    r.s_j.noalias() = qj * s_j;
+    if ((r.s_i + r.s_j).squaredNorm() > 1e-18 * (area + 1.0) * (area + 1.0)) r.flags |= kPairClosureViolated;
+  } else {
+    // Grain X's facets only, grain Y's on the flat choice.flat: with q on that flat, V = (1/3)∮(x − q)·n dA
+    // has no part on Y; q is X's part's centroid projected onto the flat (near P: the round-off of V is
+    // that of the two-sided formula). S_Y = −S_X (closed surface). x_Y = A x_X + a.
+    const bool skip_i = choice.skip_i;
+    const Side& sx = skip_i ? sj : si;
+    const double af = skip_i ? afj : afi;
+    const double rx = skip_i ? Rj : R;
+    const double ry = skip_i ? R : Rj;
+    const double rin_x = skip_i ? rin_j : rin_i;
+    const Eigen::Matrix3d& a_m = skip_i ? rm : rmt;
+    const Eigen::Vector3d a_v = skip_i ? da : Eigen::Vector3d(-db);
+    area = af * sx.area2;
+    if (!(area > 0.0)) {
+      if (edge_separated()) separated_result(r);
+      return;
+    }
+    const Eigen::Vector3d s_x = (af * kInvSqrt3) * sx.s;
+    const Eigen::Vector3d c = (rx / sx.area2) * sx.m;  // X's part's centroid, X's frame
+    const Eigen::Vector3d q = a_m.transpose() * (onto_flat(choice.flat, a_m * c + a_v, ry) - a_v);
+    v = (rin_x * area - s_x.dot(q)) / 3.0;
+    const Eigen::Vector3d s_lab = (skip_i ? qj : qi) * s_x;
+    r.s_i = skip_i ? Eigen::Vector3d(-s_lab) : s_lab;
+    r.s_j = -r.s_i;
   }
-  // o: area-weighted centroid of the overlap surface (i's frame), then in j's frame.
-  const Eigen::Vector3d o = (m_i + rm * m_j + area_j * da) / area;
-  const Eigen::Vector3d oj = rmt * o - db;
-  const double v = (rin_i * area_i - s_i.dot(o) + rin_j * area_j - s_j.dot(oj)) / 3.0;
-  r.s_i.noalias() = qi * s_i;
-  r.s_j.noalias() = qj * s_j;
-  if ((r.s_i + r.s_j).norm() > 1e-9 * (area + 1.0)) r.flags |= kPairClosureViolated;
   if (!std::isfinite(v)) {
     r.flags |= kPairNonFiniteInput;
     r.s_i.setZero();
@@ -739,8 +903,18 @@ void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matr
     return;
   }
   r.volume = v;
-  r.t_i.noalias() = qi * t_i;
-  r.t_j.noalias() = qj * t_j;
+  // T about each grain's centre; the unformed grain's from the closed surface: ∮ (x − r_i) × n dA = 0, so
+  // T_i + T_j = (r_j − r_i) × S_i with S_j = −S_i.
+  if (choice.both) {
+    r.t_i.noalias() = qi * ((afi * R * kInvSqrt3) * si.t);
+    r.t_j.noalias() = qj * ((afj * Rj * kInvSqrt3) * sj.t);
+  } else {
+    const bool skip_i = choice.skip_i;
+    const Eigen::Vector3d t_x = (skip_i ? qj : qi) * (((skip_i ? afj * Rj : afi * R) * kInvSqrt3) * (skip_i ? sj.t : si.t));
+    const Eigen::Vector3d t_y = d.cross(r.s_i) - t_x;
+    r.t_i = skip_i ? t_y : t_x;
+    r.t_j = skip_i ? t_x : t_y;
+  }
   r.pressure = law.modulus * v / law.normalising_volume;
   r.energy = 0.5 * law.modulus * v * v / law.normalising_volume;
   r.force_i = -r.pressure * r.s_i;
