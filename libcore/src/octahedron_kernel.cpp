@@ -296,20 +296,6 @@ inline void add_facet(const V2* pp, int cnt, double sx, double sy, double sz, do
   add_to_side(a2, mm, sx, sy, sz, area_scale_tol, side);
 }
 
-// A facet of three points in either orientation: the fan of add_facet after order_ccw (the same bits),
-// without the branch on the orientation.
-inline void add_triangle(const V2* pp, double sx, double sy, double sz, double area_scale_tol, Side& side) {
-  const V2 p0 = pp[0];
-  const V2 e = pp[1] - p0;
-  const V2 f = pp[2] - p0;
-  const double tri = e[0] * f[1] - e[1] * f[0];
-  const bool cw = tri < 0.0;
-  const V2 first = cw ? f : e;
-  const V2 second = cw ? e : f;
-  const double a2 = std::abs(tri);
-  add_to_side(a2, a2 * (3.0 * p0 + first + second), sx, sy, sz, area_scale_tol, side);
-}
-
 // ---- the overlap polyhedron from its vertices ------------------------------------------------------------
 
 // Octahedron edges: vertex a on axis k joined to vertex b on axis l > k (vertex index 2 axis + [minus]); the
@@ -360,8 +346,21 @@ constexpr std::uint32_t face_edges(int f) {
   const int sz = f & 1;
   return (1u << (2 * sx + sy)) | (1u << (4 + 2 * sx + sz)) | (1u << (8 + 2 * sy + sz));
 }
-constexpr std::uint32_t kFaceEdges[8] = {face_edges(0), face_edges(1), face_edges(2), face_edges(3),
-                                         face_edges(4), face_edges(5), face_edges(6), face_edges(7)};
+// The edges of the faces of each 8-bit face mask.
+struct EdgesOfFaces {
+  std::uint16_t of[256];
+};
+constexpr EdgesOfFaces make_edges_of_faces() {
+  EdgesOfFaces t{};
+  for (int mask = 0; mask < 256; ++mask) {
+    std::uint32_t e = 0;
+    for (int f = 0; f < 8; ++f)
+      if ((mask >> f) & 1) e |= face_edges(f);
+    t.of[mask] = static_cast<std::uint16_t>(e);
+  }
+  return t;
+}
+constexpr EdgesOfFaces kEdgesOfFaces = make_edges_of_faces();
 
 // Masks from a table's outside masks, eight bytes at a time: the faces that can carry a facet (reached by the
 // other grain, and no single plane of the other has all three corners outside: the faces the clipping of
@@ -423,9 +422,7 @@ inline void collect_points(const Table& t, const TableMasks& tm, double c_other,
       fp.push(other + g, V2{-c_other * dv[g ^ 2], -c_other * dv[g ^ 1]});
     }
   }
-  std::uint32_t edges = 0;  // edges of the faces with facets
-  for (std::uint32_t a = tm.active; a != 0; a &= a - 1) edges |= kFaceEdges[std::countr_zero(a)];
-  edges &= tm.edges;
+  std::uint32_t edges = kEdgesOfFaces.of[tm.active] & tm.edges;  // edges of the faces with facets
   for (; edges != 0; edges &= edges - 1) {
     const EdgeInfo& e = kEdges[std::countr_zero(edges)];
     const std::uint32_t oa = t.out[e.a];
@@ -491,11 +488,15 @@ inline double orient(V2 a, V2 b, V2 c) {
 // position); needs a well-shaped first triangle. Otherwise by pseudo-angle about the mean, which keeps
 // duplicates next to each other.
 inline void order_ccw(V2* p, int n) {
-  double o = orient(p[0], p[1], p[2]);
-  if (o < 0.0) {
-    std::swap(p[1], p[2]);
-    o = -o;
+  const double o0 = orient(p[0], p[1], p[2]);
+  {
+    const bool cw = o0 < 0.0;  // a select, not a branch: the orientation is random
+    const V2 a = p[1];
+    const V2 b = p[2];
+    p[1] = cw ? b : a;
+    p[2] = cw ? a : b;
   }
+  const double o = std::abs(o0);
   if (n == 3) return;
   const V2 e = p[1] - p[0];
   const V2 f = p[2] - p[0];
@@ -536,6 +537,14 @@ inline void order_ccw(V2* p, int n) {
     key[j + 1] = kk;
     p[j + 1] = pk;
   }
+}
+
+// A facet of three or four points: three as four with the last one repeated (a zero-area triangle in the
+// fan, so the same bits), so that the common facets take one path, with no branch on the count.
+inline void add_small_facet(V2* p, int cnt, double sx, double sy, double sz, double area_scale_tol, Side& side) {
+  p[cnt == 3 ? 3 : 4] = p[2];  // (a four-point facet writes the unused slot 4)
+  order_ccw(p, 4);
+  add_facet(p, 4, sx, sy, sz, area_scale_tol, side);
 }
 
 // Bit k set iff n[k] ≥ 3, for 16 counts.
@@ -718,8 +727,8 @@ FacetChoice facets_from_vertices(const Table& ti, const Table& tj, const Eigen::
     const int cnt = fp.n[face];
     const double tol = face < 8 ? tol_i : tol_j;
     Side& side = face < 8 ? si : sj;
-    if (cnt == 3) {
-      add_triangle(fp.p[face], kSign[(f >> 2) & 1], kSign[(f >> 1) & 1], kSign[f & 1], tol, side);
+    if (cnt <= 4) {
+      add_small_facet(fp.p[face], cnt, kSign[(f >> 2) & 1], kSign[(f >> 1) & 1], kSign[f & 1], tol, side);
     } else {
       order_ccw(fp.p[face], cnt);
       add_facet(fp.p[face], cnt, kSign[(f >> 2) & 1], kSign[(f >> 1) & 1], kSign[f & 1], tol, side);
