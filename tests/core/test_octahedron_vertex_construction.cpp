@@ -70,8 +70,8 @@ void expect_random_pairs_match(double di, double dj, std::uint64_t seed, int n_p
   }
 }
 
-// One near-degenerate pair: V, F, M within 10 kernel_rel_tol(depth) of the general path, the immersed
-// surfaces closed (S_i + S_j = 0 to round-off), no error flags.
+// One near-degenerate pair: V, F, M within 10 kernel_rel_tol(depth) of the general path, S_i and S_j
+// within 1e−13 of it, no error flags.
 void expect_degenerate_pair_matches(const Quaterniond& qj, const Vector3d& d, const std::string& what) {
   const ConvexPolyhedron o = make_octahedron();
   PairResult a;
@@ -85,7 +85,8 @@ void expect_degenerate_pair_matches(const Quaterniond& qj, const Vector3d& d, co
   EXPECT_LE(e.f, tol) << what;
   EXPECT_LE(e.mi, tol) << what;
   EXPECT_LE(e.mj, tol) << what;
-  EXPECT_LT((a.s_i + a.s_j).norm(), 1e-13 * (1.0 + a.s_i.norm())) << what;
+  EXPECT_LT((a.s_i - b.s_i).norm(), 1e-13 * (1.0 + b.s_i.norm())) << what;
+  EXPECT_LT((a.s_j - b.s_j).norm(), 1e-13 * (1.0 + b.s_j.norm())) << what;
 }
 
 }  // namespace vertex_construction_test

@@ -4,6 +4,7 @@
 #include "creepkit/core/contact/pair_kernel.hpp"
 #include "creepkit/core/orientation.hpp"
 #include "creepkit/core/shapes/convex_polyhedron.hpp"
+#include "creepkit/core/shapes/grain_geometry.hpp"
 #include "test_pair_kernel_reference.hpp"
 #include "support/constants.hpp"
 
@@ -205,12 +206,16 @@ TEST(PairKernelGradients, ForcesAndMomentsMatchCentralDifferencesOfU) {
   }
 }
 
+// On the general path: the octahedron path forms one grain's facets for most pairs and takes the other's S
+// and T from closure (docs/contact-model.md), so there these hold by construction; it is compared with the
+// general path to round-off instead (test_pair_kernel_octahedron.cpp and others).
 TEST(PairKernelProperties, ClosureNewtonAndAngularMomentumHold) {
   const ConvexPolyhedron o = make_octahedron();
   std::mt19937_64 rng(5);
   for (int k = 0; k < 100; ++k) {
     const auto p = random_overlapping_pair(rng, o, o);
-    const PairResult r = evaluate_pair(o, p.qi, o, p.qj, p.d, ContactLaw{});
+    const PairResult r = evaluate_pair_general(make_grain_geometry(o, p.qi), make_grain_geometry(o, p.qj), p.d,
+                                               ContactLaw{}, false);
     const double s = r.s_i.norm();
     const double tol = creepkit_test::kernel_rel_tol(p.depth);
     EXPECT_LT((r.s_i + r.s_j).norm(), 3 * tol * s);  // S_i can be smaller than the area it sums

@@ -86,7 +86,11 @@ TEST(OctahedronKernel, VolumeMatchesHalfSpaceIntersectionReference) {
     const double ref = reference_overlap_volume(o, p.qi, o, p.qj, p.d);
     ASSERT_GT(ref, 0.0) << k;
     EXPECT_NEAR(a.volume, ref, creepkit_test::kernel_rel_tol(p.depth) * ref) << k;
-    EXPECT_LT((a.s_i + a.s_j).norm(), 1e-12) << k;  // closure of the overlap surface
+    // S against the general path (the kernel's S_j is −S_i when it forms one grain's facets)
+    const PairResult g = evaluate_pair_general(make_grain_geometry(o, p.qi), make_grain_geometry(o, p.qj), p.d,
+                                               ContactLaw{}, false);
+    EXPECT_LT((a.s_i - g.s_i).norm(), 1e-12) << k;
+    EXPECT_LT((a.s_j - g.s_j).norm(), 1e-12) << k;
   }
 }
 
@@ -121,7 +125,12 @@ TEST(OctahedronKernel, SameNormalCoplanarFacesAreCountedOnce) {
   const double ref = reference_overlap_volume(o, Quaterniond::Identity(), o, Quaterniond::Identity(), d);
   EXPECT_NEAR(r.volume, ref, 1e-12 * ref);
   EXPECT_NE(r.flags & kPairCoplanarFaceSkipped, 0u);
-  EXPECT_LT((r.s_i + r.s_j).norm(), 1e-14);
+  const PairResult g = evaluate_pair_general(make_grain_geometry(o, Quaterniond::Identity()),
+                                             make_grain_geometry(o, Quaterniond::Identity()), d, ContactLaw{}, false);
+  EXPECT_LT((r.s_i - g.s_i).norm(), 1e-14);
+  EXPECT_LT((r.s_j - g.s_j).norm(), 1e-14);
+  EXPECT_LT((r.t_i - g.t_i).norm(), 1e-14);
+  EXPECT_LT((r.t_j - g.t_j).norm(), 1e-14);
 }
 
 TEST(OctahedronKernel, VertexIntoFaceGivesTwoThirdsDeltaCubed) {
