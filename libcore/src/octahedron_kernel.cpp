@@ -258,8 +258,6 @@ struct Side {
 
 // A barycentric point (u, v) of a face is a V2.
 
-// One facet of the own face of signs (sx, sy, sz): the triangle fan of its barycentric polygon pp[0..cnt)
-// (counter-clockwise in (u, v), cnt ≥ 3) added to the side's sums.
 // Twice a facet's area a2 and twice its first moment mm (barycentric, relative to the face) added to the
 // side's sums for the own face of signs (sx, sy, sz).
 inline void add_to_side(double a2, V2 mm, double sx, double sy, double sz, double area_scale_tol, Side& side) {
@@ -568,7 +566,8 @@ inline std::uint32_t at_least_three_mask(const int* n) {
 // that grain (docs/contact-model.md, "One grain's facets"). The flats through faces that share a vertex:
 // case 0 no face (any q), 1–8 one face, 9–20 the edge of two adjacent faces, 21–26 a vertex (two faces
 // that share only it, or three or four around it); −1 for faces that share no vertex. For each, the
-// orthogonal projection y ↦ P y + R o onto the flat, R the circumradius (body frame, entries 0, ±1/3, ±1/2, ±2/3, 1).
+// orthogonal projection y ↦ P y + R o onto the flat, R the circumradius (body frame; the entries are 0,
+// ±1/3, ±1/2, 2/3 and ±1).
 struct Flat {
   double p[3][3];
   double o[3];
@@ -655,10 +654,10 @@ struct FacetChoice {
   int flat = 0;
 };
 
-// Both grains' facets from the vertices of P = i ∩ j, each computed once (in its own grain's table) and
-// pushed into the (up to four) faces it lies on; each face's points ordered counter-clockwise and summed
-// by the triangle fan. The same-normal coplanar rule (§2.4) skips j's faces that lie on a plane of i with
-// the same outward normal.
+// The facets from the vertices of P = i ∩ j, each computed once (in its own grain's table) and pushed into
+// the (up to four) faces it lies on; each face's points ordered counter-clockwise and summed by the
+// triangle fan, for both grains or (FacetChoice) one. The same-normal coplanar rule (§2.4) skips j's faces
+// that lie on a plane of i with the same outward normal.
 FacetChoice facets_from_vertices(const Table& ti, const Table& tj, const Eigen::Matrix3d& rmt, double R, double Rj,
                                  Side& si, Side& sj) {
   FacePoints fp;
@@ -919,7 +918,8 @@ void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matr
     r.t_j.noalias() = qj * ((afj * Rj * kInvSqrt3) * sj.t);
   } else {
     const bool skip_i = choice.skip_i;
-    const Eigen::Vector3d t_x = (skip_i ? qj : qi) * (((skip_i ? afj * Rj : afi * R) * kInvSqrt3) * (skip_i ? sj.t : si.t));
+    const double scale = (skip_i ? afj * Rj : afi * R) * kInvSqrt3;
+    const Eigen::Vector3d t_x = (skip_i ? qj : qi) * (scale * (skip_i ? sj.t : si.t));
     const Eigen::Vector3d t_y = d.cross(r.s_i) - t_x;
     r.t_i = skip_i ? t_y : t_x;
     r.t_j = skip_i ? t_x : t_y;
