@@ -117,10 +117,15 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
   // ---- pairs: each half-list pair once, by the owner of row i -------------------------------------------
   ws.contact_of_pair.resize(static_cast<std::size_t>(npairs));
   ws.slots.resize(static_cast<std::size_t>(npairs));
-  ws.slot_volume.resize(static_cast<std::size_t>(npairs));
-  ws.slot_energy.resize(static_cast<std::size_t>(npairs));
-  ws.slot_d.resize(static_cast<std::size_t>(npairs));
-  ws.slot_type.resize(static_cast<std::size_t>(npairs));
+  // The per-slot volume, energy, separation and type only for the contact list: without it the pair loop
+  // writes one 80-byte slot per contact (the dynamics; the gather needs no more).
+  const bool collect = options.collect_contacts;
+  if (collect) {
+    ws.slot_volume.resize(static_cast<std::size_t>(npairs));
+    ws.slot_energy.resize(static_cast<std::size_t>(npairs));
+    ws.slot_d.resize(static_cast<std::size_t>(npairs));
+    ws.slot_type.resize(static_cast<std::size_t>(npairs));
+  }
   ws.partial.resize(static_cast<std::size_t>(n));
   const bool classify = options.classify_contacts;
   const ContactLaw law = model.law;
@@ -150,15 +155,17 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
         const std::size_t us = static_cast<std::size_t>(slot);
         ws.contact_of_pair[up] = static_cast<std::int32_t>(slot);
         if (contact) {
-          ws.slots[us] = detail::ContactSlot{r.force_i, r.moment_i, r.moment_j, r.flags};
+          ws.slots[us] = detail::ContactSlot{r.force_i, r.moment_i, r.moment_j, r.flags, 1u};
         } else {
           ws.slots[us] = detail::ContactSlot{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                             Eigen::Vector3d::Zero(), r.flags};
+                                             Eigen::Vector3d::Zero(), r.flags, 0u};
         }
-        ws.slot_volume[us] = r.volume;
-        ws.slot_energy[us] = contact ? r.energy : 0.0;
-        ws.slot_d[us] = d;
-        ws.slot_type[us] = static_cast<std::uint8_t>(type);
+        if (collect) {
+          ws.slot_volume[us] = r.volume;
+          ws.slot_energy[us] = contact ? r.energy : 0.0;
+          ws.slot_d[us] = d;
+          ws.slot_type[us] = static_cast<std::uint8_t>(type);
+        }
         ++slot;
         if (contact) {
           part.energy += r.energy;
@@ -207,7 +214,7 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
         F -= sl.force;
         M += sl.moment_j;
       }
-      if (ws.slot_volume[static_cast<std::size_t>(c)] > 0.0) ++nc;
+      nc += static_cast<std::int32_t>(sl.contact);
       if ((sl.flags & kPairErrorMask) != 0) flags |= kGrainPairError;
     }
     if (!F.allFinite() || !M.allFinite()) flags |= kGrainNonFinite;

@@ -124,6 +124,7 @@ struct ContactSlot {
   Eigen::Vector3d moment_i;  // M_{i←j}
   Eigen::Vector3d moment_j;  // M_{j←i}
   std::uint32_t flags;
+  std::uint32_t contact;     // 1: V > 0 (else a pair error with zero vectors)
 };
 struct GrainPartial {
   double energy;
@@ -142,6 +143,7 @@ struct EvaluationWorkspace {
   std::vector<OctahedronPose> poses;          // per grain, all-octahedron models (compact kernel)
   std::vector<std::int32_t> contact_of_pair;  // per half pair: slot index or −1
   std::vector<detail::ContactSlot> slots;     // compact per-row slots (row i starts at half_offsets[i])
+  // Per slot, only with EvaluationOptions::collect_contacts (for the contact list):
   std::vector<double> slot_volume, slot_energy;
   std::vector<Eigen::Vector3d> slot_d;
   std::vector<std::uint8_t> slot_type;
