@@ -6,6 +6,9 @@
 #include "creepkit/core/format.hpp"
 
 #include <algorithm>
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -129,7 +132,28 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
   ws.partial.resize(static_cast<std::size_t>(n));
   const bool classify = options.classify_contacts;
   const ContactLaw law = model.law;
-#pragma omp parallel for schedule(dynamic, kChunk) if (par)
+  out.force.resize(static_cast<std::size_t>(n));
+  out.lattice_force.resize(static_cast<std::size_t>(n));
+  out.moment.resize(static_cast<std::size_t>(n));
+  out.contact_count.resize(static_cast<std::size_t>(n));
+  out.grain_flags.resize(static_cast<std::size_t>(n));
+  // On one thread without the contact list (the dynamics on one core), each pair's force and moments go
+  // straight to both grains in the pair loop, run in ascending i: grain g then receives its terms in
+  // ascending partner index from zero, the order of the gather below, so the bits are those of the slots
+  // and the gather (and of any thread count); no slot is written or read back.
+#if defined(_OPENMP)
+  const bool one_thread = !par || omp_get_max_threads() == 1;
+#else
+  const bool one_thread = true;
+#endif
+  const bool direct = one_thread && !collect;
+  if (direct) {
+    std::fill(out.force.begin(), out.force.end(), Eigen::Vector3d::Zero());
+    std::fill(out.moment.begin(), out.moment.end(), Eigen::Vector3d::Zero());
+    std::fill(out.contact_count.begin(), out.contact_count.end(), 0);
+    std::fill(out.grain_flags.begin(), out.grain_flags.end(), static_cast<std::uint8_t>(kGrainOk));
+  }
+#pragma omp parallel for schedule(dynamic, kChunk) if (par && !direct)
   for (std::int64_t i = 0; i < n; ++i) {
     const std::size_t ui = static_cast<std::size_t>(i);
     detail::GrainPartial& part = ws.partial[ui];
@@ -142,7 +166,7 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
       const std::size_t uj = static_cast<std::size_t>(half_j[up]);
       const Eigen::Vector3d d = h * detail::wrapped_difference(si, state.s[uj]);  // = h (Δs − round Δs)
       const double rsum = ri + (octahedra_only ? ws.poses[uj].circumradius : ws.geometry[uj].circumradius);
-      ws.contact_of_pair[up] = -1;
+      if (!direct) ws.contact_of_pair[up] = -1;
       if (!(d.squaredNorm() < rsum * rsum)) continue;  // circumspheres apart (NaN-safe: NaN goes on)
       // One result of either kernel into the slots: a contact (V > 0) or an error; the vectors and the
       // energy of anything else are zero (in a PairResult; an OctahedronContact leaves them unset).
@@ -152,6 +176,29 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
         if (err) ++part.n_errors;
         const bool contact = r.volume > 0.0;
         if (!contact && !err) return;
+        if (contact) {
+          part.energy += r.energy;
+          part.virial.noalias() -= r.force_i * d.transpose();  // F_{i←j} ⊗ (r_i − r_j)
+          part.vmax = std::max(part.vmax, r.volume);
+          ++part.n_contacts;
+          ++part.types[static_cast<std::size_t>(type)];
+        }
+        if (direct) {  // what the gather adds from this pair's slot, to both grains
+          const Eigen::Vector3d f = contact ? Eigen::Vector3d(r.force_i) : Eigen::Vector3d::Zero();
+          const Eigen::Vector3d mi = contact ? Eigen::Vector3d(r.moment_i) : Eigen::Vector3d::Zero();
+          const Eigen::Vector3d mj = contact ? Eigen::Vector3d(r.moment_j) : Eigen::Vector3d::Zero();
+          out.force[ui] += f;
+          out.moment[ui] += mi;
+          out.force[uj] -= f;
+          out.moment[uj] += mj;
+          out.contact_count[ui] += contact ? 1 : 0;
+          out.contact_count[uj] += contact ? 1 : 0;
+          if (err) {
+            out.grain_flags[ui] |= kGrainPairError;
+            out.grain_flags[uj] |= kGrainPairError;
+          }
+          return;
+        }
         const std::size_t us = static_cast<std::size_t>(slot);
         ws.contact_of_pair[up] = static_cast<std::int32_t>(slot);
         if (contact) {
@@ -167,13 +214,6 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
           ws.slot_type[us] = static_cast<std::uint8_t>(type);
         }
         ++slot;
-        if (contact) {
-          part.energy += r.energy;
-          part.virial.noalias() -= r.force_i * d.transpose();  // F_{i←j} ⊗ (r_i − r_j)
-          part.vmax = std::max(part.vmax, r.volume);
-          ++part.n_contacts;
-          ++part.types[static_cast<std::size_t>(type)];
-        }
       };
       if (octahedra_only) {
         // The lean form of the octahedron kernel (no PairResult to zero for every candidate pair).
@@ -190,13 +230,15 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
   }
 
   // ---- gather per grain over the full list, ascending j -----------------------------------------------
-  out.force.resize(static_cast<std::size_t>(n));
-  out.lattice_force.resize(static_cast<std::size_t>(n));
-  out.moment.resize(static_cast<std::size_t>(n));
-  out.contact_count.resize(static_cast<std::size_t>(n));
-  out.grain_flags.resize(static_cast<std::size_t>(n));
+  if (direct) {
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::size_t ui = static_cast<std::size_t>(i);
+      if (!out.force[ui].allFinite() || !out.moment[ui].allFinite()) out.grain_flags[ui] |= kGrainNonFinite;
+      out.lattice_force[ui] = h.transpose() * out.force[ui];
+    }
+  }
 #pragma omp parallel for schedule(dynamic, kChunk) if (par)
-  for (std::int64_t i = 0; i < n; ++i) {
+  for (std::int64_t i = 0; i < (direct ? 0 : n); ++i) {
     const std::size_t ui = static_cast<std::size_t>(i);
     Eigen::Vector3d F = Eigen::Vector3d::Zero();
     Eigen::Vector3d M = Eigen::Vector3d::Zero();

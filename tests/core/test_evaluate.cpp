@@ -359,6 +359,46 @@ TEST(EvaluateConfiguration, ResultsBitwiseIndependentOfThreadCount) {
   }
 }
 
+// Without the contact list (the dynamics' options) one thread sums each pair straight into both grains and
+// more threads gather from per-pair slots: the same order of additions, so the same bits.
+TEST(EvaluateConfiguration, ForcesWithoutContactListBitwiseIndependentOfThreadCount) {
+  RandomPackingParams p;
+  p.n = 2048;
+  p.packing_fraction = 0.4;
+  p.seed = 22;
+  p.relaxation_steps = 0;
+  const State st = make_random_packing(p, creepkit::test::octahedra());
+  NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.3);
+  nl.build(st.cell, st.s);
+  EvaluationOptions lean;
+  lean.collect_contacts = false;
+  lean.classify_contacts = false;
+  const int saved = omp_get_max_threads();
+  std::vector<Evaluation> ev;
+  for (int t : {1, 2, 4}) {
+    omp_set_num_threads(t);
+    ev.push_back(evaluate_configuration(st, creepkit::test::octahedra(), nl, lean));
+  }
+  omp_set_num_threads(1);
+  const Evaluation full = evaluate_configuration(st, creepkit::test::octahedra(), nl);  // slots and gather
+  omp_set_num_threads(saved);
+  ASSERT_GT(ev[0].n_contacts, 1000);
+  EXPECT_TRUE(ev[0].contacts.empty());
+  ev.push_back(full);
+  for (std::size_t k = 1; k < ev.size(); ++k) {
+    EXPECT_TRUE(ev[k].force == ev[0].force) << k;
+    EXPECT_TRUE(ev[k].lattice_force == ev[0].lattice_force) << k;
+    EXPECT_TRUE(ev[k].moment == ev[0].moment) << k;
+    EXPECT_TRUE(ev[k].contact_count == ev[0].contact_count) << k;
+    EXPECT_TRUE(ev[k].grain_flags == ev[0].grain_flags) << k;
+    EXPECT_EQ(ev[k].energy, ev[0].energy) << k;
+    EXPECT_TRUE(ev[k].sigma_c == ev[0].sigma_c) << k;
+    EXPECT_TRUE(ev[k].net_force == ev[0].net_force) << k;
+    EXPECT_TRUE(ev[k].net_moment == ev[0].net_moment) << k;
+    EXPECT_EQ(ev[k].n_contacts, ev[0].n_contacts) << k;
+  }
+}
+
 TEST(EvaluateConfiguration, NonFiniteResultsAreFlaggedPerGrainNotThrown) {
   const State st = small_packing(false);
   ContactModel m = ContactModel::octahedra();
