@@ -120,8 +120,7 @@ struct Table {
   double d[6][8];           // signed distance of own vertex v to the other's plane g [d_p]
   std::uint32_t out[6];     // bit g set: d[v][g] > tol
   std::uint32_t near[6];    // bit g set: d[v][g] ≥ −tol (out, plus the planes v lies on to tol)
-  double reach[8];          // max over the OTHER's vertices of their distance to OWN plane g (other table)
-  std::uint32_t reached;    // bit g set: reach[g] ≥ −tol
+  std::uint32_t reached;    // bit g set: some vertex of the OTHER is at distance ≥ −tol of OWN plane g
 };
 
 // Bit g set iff x[g] > tol, for the 8 entries of one table column.
@@ -237,12 +236,10 @@ inline void fill_table(const Eigen::Matrix3d& rot, const Eigen::Vector3d& c, dou
   }
 }
 
-// d[v][g] seen as an 8×6 column-major matrix (g fastest), for SSE2-width column reductions.
-using TableMap = Eigen::Map<const Eigen::Matrix<double, 8, 6>>;
-
+// Own plane g is reached by the other grain iff one of its vertices is within −tol of it: the OR of the
+// other table's near masks (its vertices against own planes).
 inline void fill_reach(const Table& other, Table& own) {
-  Eigen::Map<Eigen::Matrix<double, 8, 1>>(own.reach) = TableMap(&other.d[0][0]).rowwise().maxCoeff();
-  own.reached = at_least_mask(own.reach, -kInsideTol);
+  own.reached = other.near[0] | other.near[1] | other.near[2] | other.near[3] | other.near[4] | other.near[5];
 }
 
 // Surface integrals over one grain's immersed faces, in its body frame, in reduced units: area2 = Σ a_f/A_f,
