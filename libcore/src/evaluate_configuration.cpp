@@ -118,11 +118,23 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
   }
 
   // ---- pairs: each half-list pair once, by the owner of row i -------------------------------------------
-  ws.contact_of_pair.resize(static_cast<std::size_t>(npairs));
-  ws.slots.resize(static_cast<std::size_t>(npairs));
-  // The per-slot volume, energy, separation and type only for the contact list: without it the pair loop
-  // writes one 80-byte slot per contact (the dynamics; the gather needs no more).
+  // On one thread without the contact list (the dynamics on one core), each pair's force and moments go
+  // straight to both grains in the pair loop, run in ascending i: grain g then receives its terms in
+  // ascending partner index from zero, the order of the gather below, so the bits are those of the slots
+  // and the gather (and of any thread count); no slot is written or read back.
   const bool collect = options.collect_contacts;
+#if defined(_OPENMP)
+  const bool one_thread = !par || omp_get_max_threads() == 1;
+#else
+  const bool one_thread = true;
+#endif
+  const bool direct = one_thread && !collect;
+  if (!direct) {
+    ws.contact_of_pair.resize(static_cast<std::size_t>(npairs));
+    ws.slots.resize(static_cast<std::size_t>(npairs));
+  }
+  // The per-slot volume, energy, separation and type only for the contact list: without it the pair loop
+  // writes one 80-byte slot per contact (the gather needs no more).
   if (collect) {
     ws.slot_volume.resize(static_cast<std::size_t>(npairs));
     ws.slot_energy.resize(static_cast<std::size_t>(npairs));
@@ -137,16 +149,6 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
   out.moment.resize(static_cast<std::size_t>(n));
   out.contact_count.resize(static_cast<std::size_t>(n));
   out.grain_flags.resize(static_cast<std::size_t>(n));
-  // On one thread without the contact list (the dynamics on one core), each pair's force and moments go
-  // straight to both grains in the pair loop, run in ascending i: grain g then receives its terms in
-  // ascending partner index from zero, the order of the gather below, so the bits are those of the slots
-  // and the gather (and of any thread count); no slot is written or read back.
-#if defined(_OPENMP)
-  const bool one_thread = !par || omp_get_max_threads() == 1;
-#else
-  const bool one_thread = true;
-#endif
-  const bool direct = one_thread && !collect;
   if (direct) {
     std::fill(out.force.begin(), out.force.end(), Eigen::Vector3d::Zero());
     std::fill(out.moment.begin(), out.moment.end(), Eigen::Vector3d::Zero());
@@ -236,35 +238,36 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
       if (!out.force[ui].allFinite() || !out.moment[ui].allFinite()) out.grain_flags[ui] |= kGrainNonFinite;
       out.lattice_force[ui] = h.transpose() * out.force[ui];
     }
-  }
+  } else {
 #pragma omp parallel for schedule(dynamic, kChunk) if (par)
-  for (std::int64_t i = 0; i < (direct ? 0 : n); ++i) {
-    const std::size_t ui = static_cast<std::size_t>(i);
-    Eigen::Vector3d F = Eigen::Vector3d::Zero();
-    Eigen::Vector3d M = Eigen::Vector3d::Zero();
-    std::int32_t nc = 0;
-    std::uint8_t flags = kGrainOk;
-    for (std::int64_t e = full_off[ui]; e < full_off[ui + 1]; ++e) {
-      const std::size_t ue = static_cast<std::size_t>(e);
-      const std::int32_t c = ws.contact_of_pair[static_cast<std::size_t>(f2h[ue])];
-      if (c < 0) continue;
-      const detail::ContactSlot& sl = ws.slots[static_cast<std::size_t>(c)];
-      if (full_idx[ue] > i) {
-        F += sl.force;
-        M += sl.moment_i;
-      } else {
-        F -= sl.force;
-        M += sl.moment_j;
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::size_t ui = static_cast<std::size_t>(i);
+      Eigen::Vector3d F = Eigen::Vector3d::Zero();
+      Eigen::Vector3d M = Eigen::Vector3d::Zero();
+      std::int32_t nc = 0;
+      std::uint8_t flags = kGrainOk;
+      for (std::int64_t e = full_off[ui]; e < full_off[ui + 1]; ++e) {
+        const std::size_t ue = static_cast<std::size_t>(e);
+        const std::int32_t c = ws.contact_of_pair[static_cast<std::size_t>(f2h[ue])];
+        if (c < 0) continue;
+        const detail::ContactSlot& sl = ws.slots[static_cast<std::size_t>(c)];
+        if (full_idx[ue] > i) {
+          F += sl.force;
+          M += sl.moment_i;
+        } else {
+          F -= sl.force;
+          M += sl.moment_j;
+        }
+        nc += static_cast<std::int32_t>(sl.contact);
+        if ((sl.flags & kPairErrorMask) != 0) flags |= kGrainPairError;
       }
-      nc += static_cast<std::int32_t>(sl.contact);
-      if ((sl.flags & kPairErrorMask) != 0) flags |= kGrainPairError;
+      if (!F.allFinite() || !M.allFinite()) flags |= kGrainNonFinite;
+      out.force[ui] = F;
+      out.lattice_force[ui] = h.transpose() * F;
+      out.moment[ui] = M;
+      out.contact_count[ui] = nc;
+      out.grain_flags[ui] = flags;
     }
-    if (!F.allFinite() || !M.allFinite()) flags |= kGrainNonFinite;
-    out.force[ui] = F;
-    out.lattice_force[ui] = h.transpose() * F;
-    out.moment[ui] = M;
-    out.contact_count[ui] = nc;
-    out.grain_flags[ui] = flags;
   }
 
   // ---- global sums: fixed blocks of grains, blocks added serially ---------------------------------------

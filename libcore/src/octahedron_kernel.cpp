@@ -576,7 +576,9 @@ struct FlatTables {
 };
 constexpr FlatTables make_flat_tables() {
   FlatTables t{};
-  constexpr std::uint32_t kAround[6] = {0x0Fu, 0xF0u, 0x33u, 0xCCu, 0x55u, 0xAAu};  // faces at vertex v
+  std::uint32_t around[6] = {};  // the faces at vertex v, as a mask
+  for (int v = 0; v < 6; ++v)
+    for (int f : kVertexFaces[v]) around[v] |= 1u << f;
   const auto sign = [](int f, int k) { return ((f >> (2 - k)) & 1) ? -1.0 : 1.0; };
   // case 0: the identity
   for (int k = 0; k < 3; ++k) t.flat[0].p[k][k] = 1.0;
@@ -593,7 +595,7 @@ constexpr FlatTables make_flat_tables() {
     for (int f = 0; f < 8; ++f) n += (mask >> f) & 1;
     int vertex = -1;
     for (int v = 5; v >= 0; --v)
-      if ((static_cast<std::uint32_t>(mask) & ~kAround[v]) == 0) vertex = v;
+      if ((static_cast<std::uint32_t>(mask) & ~around[v]) == 0) vertex = v;
     std::int8_t c = -1;
     if (n == 0) {
       c = 0;

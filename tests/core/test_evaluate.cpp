@@ -322,14 +322,20 @@ TEST(EvaluateConfiguration, NeighborListForcesEqualAllPairsBitwise) {
   }
 }
 
-TEST(EvaluateConfiguration, ResultsBitwiseIndependentOfThreadCount) {
-  // N above the parallel threshold; unrelaxed random grains at φ = 0.4 overlap plenty.
+namespace thread_count_test {
+// N above the parallel threshold; unrelaxed random grains at φ = 0.4 overlap plenty.
+State overlapping_random_grains(std::uint64_t seed) {
   RandomPackingParams p;
   p.n = 2048;
   p.packing_fraction = 0.4;
-  p.seed = 21;
+  p.seed = seed;
   p.relaxation_steps = 0;
-  const State st = make_random_packing(p, creepkit::test::octahedra());
+  return make_random_packing(p, creepkit::test::octahedra());
+}
+}  // namespace thread_count_test
+
+TEST(EvaluateConfiguration, ResultsBitwiseIndependentOfThreadCount) {
+  const State st = thread_count_test::overlapping_random_grains(21);
   NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.3);
   nl.build(st.cell, st.s);
   const int saved = omp_get_max_threads();
@@ -362,12 +368,7 @@ TEST(EvaluateConfiguration, ResultsBitwiseIndependentOfThreadCount) {
 // Without the contact list (the dynamics' options) one thread sums each pair straight into both grains and
 // more threads gather from per-pair slots: the same order of additions, so the same bits.
 TEST(EvaluateConfiguration, ForcesWithoutContactListBitwiseIndependentOfThreadCount) {
-  RandomPackingParams p;
-  p.n = 2048;
-  p.packing_fraction = 0.4;
-  p.seed = 22;
-  p.relaxation_steps = 0;
-  const State st = make_random_packing(p, creepkit::test::octahedra());
+  const State st = thread_count_test::overlapping_random_grains(22);
   NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.3);
   nl.build(st.cell, st.s);
   EvaluationOptions lean;
