@@ -847,20 +847,19 @@ void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matr
   // Back to physical units (i's quantities in i's frame, j's in j's frame).
   const double afi = kFaceAreaPerR2 * R * R;
   const double afj = kFaceAreaPerR2 * Rj * Rj;
+  const double area_i = afi * si.area2;
+  const double area_j = afj * sj.area2;
+  const double area = area_i + area_j;  // an unformed grain's area2 is 0: then the formed grain's area
+  if (!(area > 0.0)) {
+    if (edge_separated()) separated_result(r);
+    return;
+  }
   double v;
-  double area;
   if (choice.both) {
-    const double area_i = afi * si.area2;
-    const double area_j = afj * sj.area2;
     const Eigen::Vector3d s_i = (afi * kInvSqrt3) * si.s;
     const Eigen::Vector3d s_j = (afj * kInvSqrt3) * sj.s;
     const Eigen::Vector3d m_i = (afi * R) * si.m;
     const Eigen::Vector3d m_j = (afj * Rj) * sj.m;
-    area = area_i + area_j;
-    if (!(area > 0.0)) {
-      if (edge_separated()) separated_result(r);
-      return;
-    }
     // o: area-weighted centroid of the overlap surface (i's frame), then in j's frame.
     const Eigen::Vector3d o = (m_i + rm * m_j + area_j * da) / area;
     const Eigen::Vector3d oj = rmt * o - db;
@@ -880,11 +879,6 @@ void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matr
     const double rin_x = skip_i ? rin_j : rin_i;
     const Eigen::Matrix3d& a_m = skip_i ? rm : rmt;
     const Eigen::Vector3d a_v = skip_i ? da : Eigen::Vector3d(-db);
-    area = af * sx.area2;
-    if (!(area > 0.0)) {
-      if (edge_separated()) separated_result(r);
-      return;
-    }
     const Eigen::Vector3d s_x = (af * kInvSqrt3) * sx.s;
     const Eigen::Vector3d c = (rx / sx.area2) * sx.m;  // X's part's centroid, X's frame
     const Eigen::Vector3d q = a_m.transpose() * (onto_flat(choice.flat, a_m * c + a_v, ry) - a_v);
