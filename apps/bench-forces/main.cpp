@@ -1,7 +1,8 @@
 // creepkit-bench-forces: times the whole-configuration force, moment and stress evaluation on one packing,
 // so that exactly the same configuration can be timed beside another engine (issue 4). The neighbour list
 // is built once; after a warm-up the evaluation runs K times; JSON on stdout (wall-clock median and minimum,
-// and the process CPU time per evaluation, which stays meaningful on a loaded machine).
+// and the process CPU time per evaluation, which stays meaningful on a loaded machine), and a digest of the
+// results' bits.
 #include "cli.hpp"
 
 #include "creepkit/core/contact/evaluate.hpp"
@@ -15,6 +16,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <cstdio>
 #include <ctime>
 #include <iostream>
 #include <optional>
@@ -78,6 +81,25 @@ double process_cpu_ms() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
+}
+
+// A 64-bit FNV-1a hash of the bits of every grain's force and moment, the energy and the stress: equal digests
+// mean bitwise-equal results (to compare builds, thread counts or kernel changes on the same packing).
+std::string results_digest(const ck::Evaluation& ev) {
+  std::uint64_t h = 14695981039346656037ULL;
+  const auto add = [&h](const double* x, std::size_t count) {
+    const auto* b = reinterpret_cast<const unsigned char*>(x);
+    for (std::size_t k = 0; k < count * sizeof(double); ++k) h = (h ^ b[k]) * 1099511628211ULL;
+  };
+  for (std::size_t i = 0; i < ev.force.size(); ++i) {
+    add(ev.force[i].data(), 3);
+    add(ev.moment[i].data(), 3);
+  }
+  add(&ev.energy, 1);
+  add(ev.sigma_int.data(), 9);
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 double median(std::vector<double> v) {
@@ -199,6 +221,7 @@ int main(int argc, char** argv) {
     out["energy"] = ev.energy;
     out["pressure"] = ev.pressure;
     out["max_overlap_volume"] = ev.max_overlap_volume;
+    out["results_digest"] = results_digest(ev);
     out["packing_fraction"] = n * model.shapes.front().volume() / state.cell.volume();
     if (full) {
       json types = json::object();

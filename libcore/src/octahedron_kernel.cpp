@@ -249,6 +249,7 @@ struct Side {
   Eigen::Vector3d s = Eigen::Vector3d::Zero();
   Eigen::Vector3d m = Eigen::Vector3d::Zero();
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  double min_a2 = 0.0;  // the smallest facet a2 (negative only for a misordered facet), checked once per pair
   int n_facets = 0;
   std::uint32_t flags = kPairOk;
 };
@@ -257,10 +258,10 @@ struct Side {
 
 // Twice a facet's area a2 and twice its first moment mm (barycentric, relative to the face) added to the
 // side's sums for the own face of signs (sx, sy, sz).
-inline void add_to_side(double a2, V2 mm, double sx, double sy, double sz, double area_scale_tol, Side& side) {
+inline void add_to_side(double a2, V2 mm, double sx, double sy, double sz, Side& side) {
   const double mu = mm[0] * (1.0 / 3.0);
   const double mv = mm[1] * (1.0 / 3.0);
-  if (a2 < area_scale_tol) side.flags |= kPairNegativeFacetArea;
+  side.min_a2 = std::min(side.min_a2, a2);
   // c_f = R σ ⊙ (1 − ū − v̄, ū, v̄): first moment / (A_f R) = σ ⊙ (a2 − mu − mv, mu, mv).
   // mom × σ written out: the products with the ±1 entries are exact, so these are the bits of the cross
   // product (e.g. mom_y σ_z − mom_z σ_y = σ_y σ_z (mu − mv)).
@@ -274,7 +275,7 @@ inline void add_to_side(double a2, V2 mm, double sx, double sy, double sz, doubl
 
 // One facet of the own face of signs (sx, sy, sz): the triangle fan of its barycentric polygon pp[0..cnt)
 // (counter-clockwise in (u, v), cnt ≥ 3) added to the side's sums.
-inline void add_facet(const V2* pp, int cnt, double sx, double sy, double sz, double area_scale_tol, Side& side) {
+inline void add_facet(const V2* pp, int cnt, double sx, double sy, double sz, Side& side) {
   // Triangle fan in (u, v): twice the area and twice the first moment, relative to the face.
   const V2 p0 = pp[0];
   const V2 p03 = 3.0 * p0;
@@ -288,7 +289,7 @@ inline void add_facet(const V2* pp, int cnt, double sx, double sy, double sz, do
     mm += tri * (p03 + e + f2);
     e = f2;
   }
-  add_to_side(a2, mm, sx, sy, sz, area_scale_tol, side);
+  add_to_side(a2, mm, sx, sy, sz, side);
 }
 
 // ---- the overlap polyhedron from its vertices ------------------------------------------------------------
@@ -536,10 +537,10 @@ inline void order_ccw(V2* p, int n) {
 
 // A facet of three or four points: three as four with the last one repeated (a zero-area triangle in the
 // fan, so the same bits), so that the common facets take one path, with no branch on the count.
-inline void add_small_facet(V2* p, int cnt, double sx, double sy, double sz, double area_scale_tol, Side& side) {
+inline void add_small_facet(V2* p, int cnt, double sx, double sy, double sz, Side& side) {
   p[cnt == 3 ? 3 : 4] = p[2];  // (a four-point facet writes the unused slot 4)
   order_ccw(p, 4);
-  add_facet(p, 4, sx, sy, sz, area_scale_tol, side);
+  add_facet(p, 4, sx, sy, sz, side);
 }
 
 // Bit k set iff n[k] ≥ 3, for 16 counts.
@@ -571,6 +572,7 @@ struct Flat {
 };
 struct FlatTables {
   std::int8_t of_mask[256];
+  std::uint8_t n_faces[256];  // the faces in a mask (std::popcount is a libgcc call without -mpopcnt)
   Flat flat[27];
   int n_edges;
 };
@@ -629,6 +631,7 @@ constexpr FlatTables make_flat_tables() {
       }
     }
     t.of_mask[mask] = c;
+    t.n_faces[mask] = static_cast<std::uint8_t>(n);
   }
   for (int v = 0; v < 6; ++v) t.flat[21 + v].o[v >> 1] = (v & 1) ? -1.0 : 1.0;
   t.n_edges = edges;
@@ -708,30 +711,31 @@ FacetChoice facets_from_vertices(const Table& ti, const Table& tj, const Eigen::
   const int cj = kFlats.of_mask[fj];
   const bool ok_i = ci >= 0 && fj != 0 && (sj.flags & kPairCoplanarFaceSkipped) == 0;
   const bool ok_j = cj >= 0 && fi != 0;
-  const bool skip_i = ok_i && (!ok_j || std::popcount(fi) >= std::popcount(fj));
+  const bool skip_i = ok_i && (!ok_j || kFlats.n_faces[fi] >= kFlats.n_faces[fj]);
   const bool skip_j = !skip_i && ok_j;
   FacetChoice choice;
   choice.both = !(skip_i || skip_j);
   choice.skip_i = skip_i;
   choice.flat = skip_i ? ci : cj;
-  si.n_facets = skip_i ? std::popcount(fi) : 0;
-  sj.n_facets = skip_j ? std::popcount(fj) : 0;
+  si.n_facets = skip_i ? kFlats.n_faces[fi] : 0;
+  sj.n_facets = skip_j ? kFlats.n_faces[fj] : 0;
   faces &= (skip_i ? 0xFF00u : 0xFFFFu) & (skip_j ? 0x00FFu : 0xFFFFu);
-  const double tol_i = -1e-12 / (kFaceAreaPerR2 * R * R);
-  const double tol_j = -1e-12 / (kFaceAreaPerR2 * Rj * Rj);
   for (; faces != 0; faces &= faces - 1) {
     const int face = std::countr_zero(faces);
     const int f = face & 7;
     const int cnt = fp.n[face];
-    const double tol = face < 8 ? tol_i : tol_j;
     Side& side = face < 8 ? si : sj;
     if (cnt <= 4) {
-      add_small_facet(fp.p[face], cnt, kSign[(f >> 2) & 1], kSign[(f >> 1) & 1], kSign[f & 1], tol, side);
+      add_small_facet(fp.p[face], cnt, kSign[(f >> 2) & 1], kSign[(f >> 1) & 1], kSign[f & 1], side);
     } else {
       order_ccw(fp.p[face], cnt);
-      add_facet(fp.p[face], cnt, kSign[(f >> 2) & 1], kSign[(f >> 1) & 1], kSign[f & 1], tol, side);
+      add_facet(fp.p[face], cnt, kSign[(f >> 2) & 1], kSign[(f >> 1) & 1], kSign[f & 1], side);
     }
   }
+  // A facet of negative area below −1e−12 d_p² (a2 is in units of the face area): each side's smallest a2
+  // against the tolerance once, the division only when one is negative (the same decision as per facet).
+  if (si.min_a2 < 0.0 && si.min_a2 < -1e-12 / (kFaceAreaPerR2 * R * R)) si.flags |= kPairNegativeFacetArea;
+  if (sj.min_a2 < 0.0 && sj.min_a2 < -1e-12 / (kFaceAreaPerR2 * Rj * Rj)) sj.flags |= kPairNegativeFacetArea;
   return choice;
 }
 
