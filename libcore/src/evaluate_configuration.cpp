@@ -143,6 +143,16 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
   }
   ws.partial.resize(static_cast<std::size_t>(n));
   const bool classify = options.classify_contacts;
+  // One circumradius for all shapes (one species, the usual case): the circumsphere test needs no per-grain
+  // load, and the rejected pairs (most candidates) touch only j's coordinates.
+  const double r_common = model.shapes.front().circumradius();
+  const bool one_radius = std::all_of(model.shapes.begin(), model.shapes.end(), [&](const ConvexPolyhedron& x) {
+    return x.circumradius() == r_common;
+  });
+  // Each row's pairs in batches of kBatch: first every separation and the circumsphere test, without a branch
+  // (the candidates' loads overlap, and the test, unpredictable, decides only how far the batch's count
+  // moves), the poses of the candidates prefetched; then the kernel on the candidates, ascending p.
+  constexpr std::int64_t kBatch = 32;
   const ContactLaw law = model.law;
   out.force.resize(static_cast<std::size_t>(n));
   out.lattice_force.resize(static_cast<std::size_t>(n));
@@ -163,70 +173,89 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
     const Eigen::Vector3d& si = state.s[ui];
     const double ri = octahedra_only ? ws.poses[ui].circumradius : ws.geometry[ui].circumradius;
     std::int64_t slot = half_off[ui];
-    for (std::int64_t p = half_off[ui]; p < half_off[ui + 1]; ++p) {
-      const std::size_t up = static_cast<std::size_t>(p);
-      const std::size_t uj = static_cast<std::size_t>(half_j[up]);
-      const Eigen::Vector3d d = h * detail::wrapped_difference(si, state.s[uj]);  // = h (Δs − round Δs)
-      const double rsum = ri + (octahedra_only ? ws.poses[uj].circumradius : ws.geometry[uj].circumradius);
-      if (!direct) ws.contact_of_pair[up] = -1;
-      if (!(d.squaredNorm() < rsum * rsum)) continue;  // circumspheres apart (NaN-safe: NaN goes on)
-      // One result of either kernel into the slots: a contact (V > 0) or an error; the vectors and the
-      // energy of anything else are zero (in a PairResult; an OctahedronContact leaves them unset).
-      const auto record = [&](const auto& r, ContactType type) {
-        const bool err = (r.flags & kPairErrorMask) != 0;
-        part.flags_or |= r.flags;
-        if (err) ++part.n_errors;
-        const bool contact = r.volume > 0.0;
-        if (!contact && !err) return;
-        if (contact) {
-          part.energy += r.energy;
-          part.virial.noalias() -= r.force_i * d.transpose();  // F_{i←j} ⊗ (r_i − r_j)
-          part.vmax = std::max(part.vmax, r.volume);
-          ++part.n_contacts;
-          ++part.types[static_cast<std::size_t>(type)];
-        }
-        if (direct) {  // what the gather adds from this pair's slot, to both grains
-          const Eigen::Vector3d f = contact ? Eigen::Vector3d(r.force_i) : Eigen::Vector3d::Zero();
-          const Eigen::Vector3d mi = contact ? Eigen::Vector3d(r.moment_i) : Eigen::Vector3d::Zero();
-          const Eigen::Vector3d mj = contact ? Eigen::Vector3d(r.moment_j) : Eigen::Vector3d::Zero();
-          out.force[ui] += f;
-          out.moment[ui] += mi;
-          out.force[uj] -= f;
-          out.moment[uj] += mj;
-          out.contact_count[ui] += contact ? 1 : 0;
-          out.contact_count[uj] += contact ? 1 : 0;
-          if (err) {
-            out.grain_flags[ui] |= kGrainPairError;
-            out.grain_flags[uj] |= kGrainPairError;
+    const std::int64_t row_end = half_off[ui + 1];
+    for (std::int64_t p0 = half_off[ui]; p0 < row_end; p0 += kBatch) {
+      const std::int64_t p1 = std::min(row_end, p0 + kBatch);
+      std::int64_t cand_p[kBatch];
+      Eigen::Vector3d cand_d[kBatch];
+      int n_cand = 0;
+      for (std::int64_t p = p0; p < p1; ++p) {
+        const std::size_t up = static_cast<std::size_t>(p);
+        const std::size_t uj = static_cast<std::size_t>(half_j[up]);
+        const Eigen::Vector3d d = h * detail::wrapped_difference(si, state.s[uj]);  // = h (Δs − round Δs)
+        const double rsum =
+            one_radius ? 2.0 * r_common
+                       : ri + (octahedra_only ? ws.poses[uj].circumradius : ws.geometry[uj].circumradius);
+        if (!direct) ws.contact_of_pair[up] = -1;
+        cand_p[n_cand] = p;
+        cand_d[n_cand] = d;
+        const bool near = d.squaredNorm() < rsum * rsum;  // circumspheres overlap (false for NaN)
+        if (octahedra_only) __builtin_prefetch(&ws.poses[uj]);
+        n_cand += near ? 1 : 0;
+      }
+      for (int c = 0; c < n_cand; ++c) {
+        const std::int64_t p = cand_p[c];
+        const std::size_t up = static_cast<std::size_t>(p);
+        const std::size_t uj = static_cast<std::size_t>(half_j[up]);
+        const Eigen::Vector3d& d = cand_d[c];
+        // One result of either kernel into the slots: a contact (V > 0) or an error; the vectors and the
+        // energy of anything else are zero (in a PairResult; an OctahedronContact leaves them unset).
+        const auto record = [&](const auto& r, ContactType type) {
+          const bool err = (r.flags & kPairErrorMask) != 0;
+          part.flags_or |= r.flags;
+          if (err) ++part.n_errors;
+          const bool contact = r.volume > 0.0;
+          if (!contact && !err) return;
+          if (contact) {
+            part.energy += r.energy;
+            part.virial.noalias() -= r.force_i * d.transpose();  // F_{i←j} ⊗ (r_i − r_j)
+            part.vmax = std::max(part.vmax, r.volume);
+            ++part.n_contacts;
+            ++part.types[static_cast<std::size_t>(type)];
           }
-          return;
-        }
-        const std::size_t us = static_cast<std::size_t>(slot);
-        ws.contact_of_pair[up] = static_cast<std::int32_t>(slot);
-        if (contact) {
-          ws.slots[us] = detail::ContactSlot{r.force_i, r.moment_i, r.moment_j, r.flags, 1u};
+          if (direct) {  // what the gather adds from this pair's slot, to both grains
+            const Eigen::Vector3d f = contact ? Eigen::Vector3d(r.force_i) : Eigen::Vector3d::Zero();
+            const Eigen::Vector3d mi = contact ? Eigen::Vector3d(r.moment_i) : Eigen::Vector3d::Zero();
+            const Eigen::Vector3d mj = contact ? Eigen::Vector3d(r.moment_j) : Eigen::Vector3d::Zero();
+            out.force[ui] += f;
+            out.moment[ui] += mi;
+            out.force[uj] -= f;
+            out.moment[uj] += mj;
+            out.contact_count[ui] += contact ? 1 : 0;
+            out.contact_count[uj] += contact ? 1 : 0;
+            if (err) {
+              out.grain_flags[ui] |= kGrainPairError;
+              out.grain_flags[uj] |= kGrainPairError;
+            }
+            return;
+          }
+          const std::size_t us = static_cast<std::size_t>(slot);
+          ws.contact_of_pair[up] = static_cast<std::int32_t>(slot);
+          if (contact) {
+            ws.slots[us] = detail::ContactSlot{r.force_i, r.moment_i, r.moment_j, r.flags, 1u};
+          } else {
+            ws.slots[us] = detail::ContactSlot{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                               Eigen::Vector3d::Zero(), r.flags, 0u};
+          }
+          if (collect) {
+            ws.slot_volume[us] = r.volume;
+            ws.slot_energy[us] = contact ? r.energy : 0.0;
+            ws.slot_d[us] = d;
+            ws.slot_type[us] = static_cast<std::uint8_t>(type);
+          }
+          ++slot;
+        };
+        if (octahedra_only) {
+          // The lean form of the octahedron kernel (no PairResult to zero for every candidate pair).
+          const OctahedronPose& pi = ws.poses[ui];
+          const OctahedronPose& pj = ws.poses[uj];
+          detail::OctahedronContact c;
+          detail::octahedron_contact(pi.rotation, pi.circumradius, pj.rotation, pj.circumradius, d, law, c);
+          record(c, classify && c.volume > 0.0 ? classify_octahedron_contact(pi, pj, c.s_i) : ContactType::none);
         } else {
-          ws.slots[us] = detail::ContactSlot{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                             Eigen::Vector3d::Zero(), r.flags, 0u};
+          const PairResult r = evaluate_pair(ws.geometry[ui], ws.geometry[uj], d, law, classify);
+          record(r, r.type);
         }
-        if (collect) {
-          ws.slot_volume[us] = r.volume;
-          ws.slot_energy[us] = contact ? r.energy : 0.0;
-          ws.slot_d[us] = d;
-          ws.slot_type[us] = static_cast<std::uint8_t>(type);
-        }
-        ++slot;
-      };
-      if (octahedra_only) {
-        // The lean form of the octahedron kernel (no PairResult to zero for every candidate pair).
-        const OctahedronPose& pi = ws.poses[ui];
-        const OctahedronPose& pj = ws.poses[uj];
-        detail::OctahedronContact c;
-        detail::octahedron_contact(pi.rotation, pi.circumradius, pj.rotation, pj.circumradius, d, law, c);
-        record(c, classify && c.volume > 0.0 ? classify_octahedron_contact(pi, pj, c.s_i) : ContactType::none);
-      } else {
-        const PairResult r = evaluate_pair(ws.geometry[ui], ws.geometry[uj], d, law, classify);
-        record(r, r.type);
       }
     }
   }
