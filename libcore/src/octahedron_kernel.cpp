@@ -335,14 +335,10 @@ inline std::uint32_t zero_bytes(std::uint64_t x) {
   return static_cast<std::uint32_t>(((y >> 7) * 0x0102040810204080ULL) >> 56);  // byte k's bit → bit 56 + k
 }
 
-// The edges of each face: (x, y) edge 2 sx + sy, (x, z) edge 4 + 2 sx + sz, (y, z) edge 8 + 2 sy + sz.
-constexpr std::uint32_t face_edges(int f) {
-  const int sx = (f >> 2) & 1;
-  const int sy = (f >> 1) & 1;
-  const int sz = f & 1;
-  return (1u << (2 * sx + sy)) | (1u << (4 + 2 * sx + sz)) | (1u << (8 + 2 * sy + sz));
-}
-// The edges of the faces of each 8-bit face mask.
+// The edges both of whose faces are in each 8-bit face mask. An edge that meets the other grain puts its
+// points into both its faces, and both can then carry a facet (table_masks' `active`: reached by the other
+// grain, and not outside one of its planes); only in the tolerance band of a touch can one of them not be
+// reached, and then the edge adds nothing to the other's facet beyond kInsideTol (docs/contact-model.md).
 struct EdgesOfFaces {
   std::uint16_t of[256];
 };
@@ -350,8 +346,8 @@ constexpr EdgesOfFaces make_edges_of_faces() {
   EdgesOfFaces t{};
   for (int mask = 0; mask < 256; ++mask) {
     std::uint32_t e = 0;
-    for (int f = 0; f < 8; ++f)
-      if ((mask >> f) & 1) e |= face_edges(f);
+    for (int k = 0; k < 12; ++k)
+      if (((mask >> kEdges[k].f0) & 1) && ((mask >> kEdges[k].f1) & 1)) e |= 1u << k;
     t.of[mask] = static_cast<std::uint16_t>(e);
   }
   return t;
@@ -418,7 +414,7 @@ inline void collect_points(const Table& t, const TableMasks& tm, double c_other,
       fp.push(other + g, V2{-c_other * dv[g ^ 2], -c_other * dv[g ^ 1]});
     }
   }
-  std::uint32_t edges = kEdgesOfFaces.of[tm.active] & tm.edges;  // edges of the faces with facets
+  std::uint32_t edges = kEdgesOfFaces.of[tm.active] & tm.edges;  // edges between faces with facets
   for (; edges != 0; edges &= edges - 1) {
     const EdgeInfo& e = kEdges[std::countr_zero(edges)];
     const std::uint32_t oa = t.out[e.a];
