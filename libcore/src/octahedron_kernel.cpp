@@ -445,7 +445,10 @@ inline void collect_points(const Table& t, const TableMasks& tm, double c_other,
     t_hi = std::max(t_hi, 0.0);
     // A part empty by the crossings (then both exist) may still have its ends inside to kInsideTol, the
     // test of every other decision: the edge then touches the other grain, e.g. through one of its edges.
-    if (t_lo > t_hi && !(inside_at(da, db, ob, t_lo) && inside_at(da, db, oa, t_hi))) continue;
+    // (Plane g_hi, which the edge has left before t_lo, usually decides it: that test first.)
+    if (t_lo > t_hi && (da[g_hi] + t_lo * (db[g_hi] - da[g_hi]) > kInsideTol ||
+                        !(inside_at(da, db, ob, t_lo) && inside_at(da, db, oa, t_hi))))
+      continue;
     // Planes of the other that no end crosses but one end lies on (to kInsideTol): the point may lie on them.
     const std::uint32_t cand = (near[e.a] | near[e.b]) & ~(oa | ob);
     for (int end = 0; end < 2; ++end) {
