@@ -193,11 +193,31 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
         if (octahedra_only) __builtin_prefetch(&ws.poses[uj]);
         n_cand += near ? 1 : 0;
       }
+      // Octahedra: i's face that faces j, the kernel's first separating axis (it separates 28% of the
+      // candidates on a jammed packing), also in a branch-free pass; the kernel goes on from there with d in
+      // i's body frame. (j's facing face too measured 2% slower: most pairs it would reject are gone.)
+      Eigen::Vector3d cand_da[kBatch];
+      if (octahedra_only) {
+        const Eigen::Matrix3d& qi = ws.poses[ui].rotation;
+        int n_left = 0;
+        for (int k = 0; k < n_cand; ++k) {
+          const OctahedronPose& pj = ws.poses[static_cast<std::size_t>(half_j[static_cast<std::size_t>(cand_p[k])])];
+          Eigen::Vector3d da;
+          const bool separated =
+              detail::octahedron_facing_face_separates(qi, ri, pj.rotation, pj.circumradius, cand_d[k], da);
+          cand_p[n_left] = cand_p[k];
+          cand_d[n_left] = cand_d[k];
+          cand_da[n_left] = da;
+          n_left += separated ? 0 : 1;
+        }
+        n_cand = n_left;
+      }
       for (int c = 0; c < n_cand; ++c) {
         const std::int64_t p = cand_p[c];
         const std::size_t up = static_cast<std::size_t>(p);
         const std::size_t uj = static_cast<std::size_t>(half_j[up]);
         const Eigen::Vector3d& d = cand_d[c];
+        const Eigen::Vector3d& da = cand_da[c];  // (octahedra: d in i's body frame)
         // One result of either kernel into the slots: a contact (V > 0) or an error; the vectors and the
         // energy of anything else are zero (in a PairResult; an OctahedronContact leaves them unset).
         const auto record = [&](const auto& r, ContactType type) {
@@ -250,7 +270,8 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
           const OctahedronPose& pi = ws.poses[ui];
           const OctahedronPose& pj = ws.poses[uj];
           detail::OctahedronContact c;
-          detail::octahedron_contact(pi.rotation, pi.circumradius, pj.rotation, pj.circumradius, d, law, c);
+          detail::octahedron_contact_after_face_i(pi.rotation, pi.circumradius, pj.rotation, pj.circumradius, d,
+                                                  da, law, c);
           record(c, classify && c.volume > 0.0 ? classify_octahedron_contact(pi, pj, c.s_i) : ContactType::none);
         } else {
           const PairResult r = evaluate_pair(ws.geometry[ui], ws.geometry[uj], d, law, classify);

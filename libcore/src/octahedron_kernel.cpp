@@ -18,9 +18,7 @@ namespace {
 
 constexpr double kInsideTol = 1e-14;                      // physics.md §2.4 [d_p]
 constexpr double kInvSqrt3 = 0.57735026918962576451;      // 1/√3
-// √3 + 7e−15: a safe upper bound of the computed ‖Qᵀ(Q' σ)‖∞ (≤ ‖σ‖₂ = √3 for exact rotations; the
-// round-off of the rotation matrices is ~1e−16)
-constexpr double kSqrt3Up = 1.73205080756888;
+constexpr double kSqrt3Up = detail::kOctahedronSqrt3Up;  // √3 + 7e−15 (octahedron_kernel.hpp)
 constexpr double kFaceAreaPerR2 = 0.86602540378443864676; // A_f / R² = √3/2
 constexpr double kSign[2] = {1.0, -1.0};
 
@@ -750,38 +748,14 @@ inline void separated_result(detail::OctahedronContact& r) {
   r.stage = PairStage::sat_reject;
 }
 
-// The kernel, writing into a PairResult (default-constructed: all zero) or an OctahedronContact (only
-// volume, flags, stage and n_facets set up front; the vectors are written only for V > 0). The same
-// arithmetic for both, so the results are bitwise the same.
+// The kernel after the facing face axes of i and of j (detail::octahedron_facing_face_separates: neither
+// separates; da = Q_iᵀ d and db = Q_jᵀ d, r_j − r_i in i's and in j's body frame), stage sat_reject set.
 template <class Out>
-void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
-                          const Eigen::Vector3d& d, const ContactLaw& law, Out& r) {
-  if (!d.allFinite()) {
-    r.flags |= kPairNonFiniteInput;
-    return;
-  }
-  const double rsum = R + Rj;
-  if (d.squaredNorm() >= rsum * rsum) return;
-  r.stage = PairStage::sat_reject;
-
-  // First the face of each grain that faces the other (σ = sign of d in its body frame), before Rm is
-  // formed: it separates most rejected pairs. Axis u = Q σ: |u·d| = ‖d_body‖₁, h = R, h_other = R' ‖Q'ᵀu‖∞.
-  const Eigen::Vector3d da = qi.transpose() * d;  // r_j − r_i in i's body frame
+void octahedron_pair_after_faces(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
+                                 const Eigen::Vector3d& d, const Eigen::Vector3d& da, const Eigen::Vector3d& db,
+                                 const ContactLaw& law, Out& r) {
   const double l1a = sum_abs(da);
-  if (l1a >= R + kSqrt3Up * Rj) return;  // ‖Q_jᵀu‖∞ ≤ ‖u‖₂ = √3: separated whatever Q_j
-  {
-    const Eigen::Vector3d u = std::copysign(1.0, da.x()) * qi.col(0) + std::copysign(1.0, da.y()) * qi.col(1) +
-                              std::copysign(1.0, da.z()) * qi.col(2);
-    if (l1a >= R + Rj * max_abs(qj.transpose() * u)) return;
-  }
-  const Eigen::Vector3d db = qj.transpose() * d;  // r_j − r_i in j's body frame
   const double l1b = sum_abs(db);
-  if (l1b >= Rj + kSqrt3Up * R) return;
-  {
-    const Eigen::Vector3d u = std::copysign(1.0, db.x()) * qj.col(0) + std::copysign(1.0, db.y()) * qj.col(1) +
-                              std::copysign(1.0, db.z()) * qj.col(2);
-    if (l1b >= Rj + R * max_abs(qi.transpose() * u)) return;
-  }
   const Eigen::Matrix3d rm = qi.transpose() * qj;  // j body → i body
   // Overlap is certain (no separating axis can exist) if a point lies inside both grains: on the centre
   // segment (t ≤ R/‖da‖₁ inside i, 1 − t ≤ Rj/‖db‖₁ inside j), or a vertex of either grain; then the
@@ -928,6 +902,36 @@ void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matr
   r.moment_j = -r.pressure * r.t_j;
 }
 
+// After i's facing face axis (da from it): j's, then the rest.
+template <class Out>
+inline void octahedron_pair_after_face_i(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
+                                         const Eigen::Vector3d& d, const Eigen::Vector3d& da, const ContactLaw& law,
+                                         Out& r) {
+  Eigen::Vector3d db;  // r_j − r_i in j's body frame (the sign of d does not matter to j's facing face)
+  if (detail::octahedron_facing_face_separates(qj, Rj, qi, R, d, db)) return;
+  octahedron_pair_after_faces(qi, R, qj, Rj, d, da, db, law, r);
+}
+
+// The kernel, writing into a PairResult (default-constructed: all zero) or an OctahedronContact (only
+// volume, flags, stage and n_facets set up front; the vectors are written only for V > 0). The same
+// arithmetic for both, so the results are bitwise the same. First the face of each grain that faces the
+// other (σ = sign of d in its body frame), before Rm is formed: it separates most rejected pairs. Axis
+// u = Q σ: |u·d| = ‖d_body‖₁, h = R, h_other = R' ‖Q'ᵀu‖∞ (detail::octahedron_facing_face_separates).
+template <class Out>
+void octahedron_pair_into(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
+                          const Eigen::Vector3d& d, const ContactLaw& law, Out& r) {
+  if (!d.allFinite()) {
+    r.flags |= kPairNonFiniteInput;
+    return;
+  }
+  const double rsum = R + Rj;
+  if (d.squaredNorm() >= rsum * rsum) return;
+  r.stage = PairStage::sat_reject;
+  Eigen::Vector3d da;  // r_j − r_i in i's body frame
+  if (detail::octahedron_facing_face_separates(qi, R, qj, Rj, d, da)) return;
+  octahedron_pair_after_face_i(qi, R, qj, Rj, d, da, law, r);
+}
+
 }  // namespace
 
 namespace detail {
@@ -946,6 +950,16 @@ void octahedron_contact(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix
   out.n_facets = 0;
   out.stage = PairStage::circumsphere_reject;
   octahedron_pair_into(qi, R, qj, Rj, d, law, out);
+}
+
+void octahedron_contact_after_face_i(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
+                                     const Eigen::Vector3d& d, const Eigen::Vector3d& da, const ContactLaw& law,
+                                     OctahedronContact& out) {
+  out.volume = 0.0;
+  out.flags = kPairOk;
+  out.n_facets = 0;
+  out.stage = PairStage::sat_reject;
+  octahedron_pair_after_face_i(qi, R, qj, Rj, d, da, law, out);
 }
 
 }  // namespace detail
