@@ -91,8 +91,10 @@ inline constexpr double kOctahedronSqrt3Up = 1.73205080756888;
 /// against the bound ‖Q_bᵀ Q_a σ‖∞ ≤ √3 that needs no product with Q_b. Writes x; true if that axis separates
 /// the pair (the kernel then returns it as separated, V = 0, no flags). The kernel tests (i, j, d_ij) and then
 /// (j, i, d_ij) with this very function, so a caller's decision is the kernel's bit for bit. Pre: d finite.
-inline bool octahedron_facing_face_separates(const Eigen::Matrix3d& q_a, double r_a, const Eigen::Matrix3d& q_b,
-                                             double r_b, const Eigen::Vector3d& d, Eigen::Vector3d& x) {
+// (always inlined: GCC keeps it out of line otherwise, a call per candidate pair in the configuration loop)
+[[gnu::always_inline]] inline bool octahedron_facing_face_separates(const Eigen::Matrix3d& q_a, double r_a,
+                                                                    const Eigen::Matrix3d& q_b, double r_b,
+                                                                    const Eigen::Vector3d& d, Eigen::Vector3d& x) {
   x.noalias() = q_a.transpose() * d;
   const double l1 = std::abs(x.x()) + std::abs(x.y()) + std::abs(x.z());
   if (l1 >= r_a + kOctahedronSqrt3Up * r_b) return true;  // ‖Q_bᵀu‖∞ ≤ ‖u‖₂ = √3: separated whatever Q_b
