@@ -195,7 +195,7 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
       }
       // Octahedra: i's face that faces j, the kernel's first separating axis (it separates 28% of the
       // candidates on a jammed packing), also in a branch-free pass; the kernel goes on from there with d in
-      // i's body frame. (j's facing face too measured 2% slower: most pairs it would reject are gone.)
+      // i's body frame. (j's facing face in this pass as well measured 2% slower.)
       Eigen::Vector3d cand_da[kBatch];
       if (octahedra_only) {
         const Eigen::Matrix3d& qi = ws.poses[ui].rotation;
@@ -217,7 +217,6 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
         const std::size_t up = static_cast<std::size_t>(p);
         const std::size_t uj = static_cast<std::size_t>(half_j[up]);
         const Eigen::Vector3d& d = cand_d[c];
-        const Eigen::Vector3d& da = cand_da[c];  // (octahedra: d in i's body frame)
         // One result of either kernel into the slots: a contact (V > 0) or an error; the vectors and the
         // energy of anything else are zero (in a PairResult; an OctahedronContact leaves them unset).
         const auto record = [&](const auto& r, ContactType type) {
@@ -269,10 +268,11 @@ void evaluate_configuration(const State& state, const ContactModel& model, const
           // The lean form of the octahedron kernel (no PairResult to zero for every candidate pair).
           const OctahedronPose& pi = ws.poses[ui];
           const OctahedronPose& pj = ws.poses[uj];
-          detail::OctahedronContact c;
-          detail::octahedron_contact_after_face_i(pi.rotation, pi.circumradius, pj.rotation, pj.circumradius, d,
-                                                  da, law, c);
-          record(c, classify && c.volume > 0.0 ? classify_octahedron_contact(pi, pj, c.s_i) : ContactType::none);
+          const Eigen::Vector3d& da = cand_da[c];  // d in i's body frame
+          detail::OctahedronContact oc;
+          detail::octahedron_contact_after_face_i(pi.rotation, pi.circumradius, pj.rotation, pj.circumradius, d, da,
+                                                  law, oc);
+          record(oc, classify && oc.volume > 0.0 ? classify_octahedron_contact(pi, pj, oc.s_i) : ContactType::none);
         } else {
           const PairResult r = evaluate_pair(ws.geometry[ui], ws.geometry[uj], d, law, classify);
           record(r, r.type);

@@ -18,7 +18,6 @@ namespace {
 
 constexpr double kInsideTol = 1e-14;                      // physics.md §2.4 [d_p]
 constexpr double kInvSqrt3 = 0.57735026918962576451;      // 1/√3
-constexpr double kSqrt3Up = detail::kOctahedronSqrt3Up;  // √3 + 7e−15 (octahedron_kernel.hpp)
 constexpr double kFaceAreaPerR2 = 0.86602540378443864676; // A_f / R² = √3/2
 constexpr double kSign[2] = {1.0, -1.0};
 
