@@ -76,26 +76,34 @@ TEST(OctahedronVertexPyramid, RandomTiltedVertexIntoFaceMatchesLabPyramidAndGene
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   int checked = 0;
   for (int trial = 0; trial < 300; ++trial) {
+    // The draws one by one (the order of evaluation of arguments is unspecified: the same pairs for every
+    // compiler).
     const Quaterniond qx = creepkit_test::random_quaternion(rng);
+    const double u_face = uni(rng);
+    const double u_radius = uni(rng);
+    const double u_angle = uni(rng);
+    const double u_vertex = uni(rng);
+    const double u_tilt = uni(rng);
+    const double u_tilt_azimuth = uni(rng);
+    const double u_twist = uni(rng);
+    const double u_depth = uni(rng);
     const Matrix3d rx = qx.toRotationMatrix();
     // X's face g (signs σ) and a spot within 0.1 d_p of its centre (the face's in-circle radius is 0.35 d_p).
-    const int g = static_cast<int>(8.0 * uni(rng)) & 7;
+    const int g = static_cast<int>(8.0 * u_face) & 7;
     const Vector3d sigma((g & 4) ? -1.0 : 1.0, (g & 2) ? -1.0 : 1.0, (g & 1) ? -1.0 : 1.0);
     const Vector3d n = rx * sigma.normalized();
     const double c = R / std::sqrt(3.0);  // the face plane n·x = r_in (X at the origin)
     const Vector3d tangent = n.unitOrthogonal();
-    const Vector3d spot =
-        c * n + 0.1 * std::sqrt(uni(rng)) *
-                    (AngleAxisd(2.0 * M_PI * uni(rng), n) * tangent);
+    const Vector3d spot = c * n + 0.1 * std::sqrt(u_radius) * (AngleAxisd(2.0 * M_PI * u_angle, n) * tangent);
     // Y's vertex v along −n tilted by up to 30°, twisted at random; apex depth 1e-4 to 5e-2 d_p.
-    const int v = static_cast<int>(6.0 * uni(rng)) % 6;
+    const int v = static_cast<int>(6.0 * u_vertex) % 6;
     const Vector3d axis_body = ((v & 1) ? -1.0 : 1.0) * Vector3d::Unit(v >> 1);
     const Vector3d tilt_axis = n.cross(n.unitOrthogonal()).normalized();
-    const Vector3d dir = AngleAxisd((M_PI / 6.0) * uni(rng), AngleAxisd(2.0 * M_PI * uni(rng), n) * tilt_axis) * (-n);
+    const Vector3d dir = AngleAxisd((M_PI / 6.0) * u_tilt, AngleAxisd(2.0 * M_PI * u_tilt_azimuth, n) * tilt_axis) * (-n);
     // (normalised, as the kernels normalise q)
     const Quaterniond qy =
-        (Quaterniond(AngleAxisd(2.0 * M_PI * uni(rng), dir)) * Quaterniond::FromTwoVectors(axis_body, dir)).normalized();
-    const double depth = std::exp(std::log(1e-4) + uni(rng) * (std::log(5e-2) - std::log(1e-4)));
+        (Quaterniond(AngleAxisd(2.0 * M_PI * u_twist, dir)) * Quaterniond::FromTwoVectors(axis_body, dir)).normalized();
+    const double depth = std::exp(std::log(1e-4) + u_depth * (std::log(5e-2) - std::log(1e-4)));
     const Vector3d apex = spot - depth * n;
     const Vector3d r_y = apex - R * dir;
     const Matrix3d ry = qy.toRotationMatrix();
