@@ -942,15 +942,6 @@ PairResult octahedron_pair(const Eigen::Matrix3d& qi, double R, const Eigen::Mat
   return r;
 }
 
-void octahedron_contact(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
-                        const Eigen::Vector3d& d, const ContactLaw& law, OctahedronContact& out) {
-  out.volume = 0.0;
-  out.flags = kPairOk;
-  out.n_facets = 0;
-  out.stage = PairStage::circumsphere_reject;
-  octahedron_pair_into(qi, R, qj, Rj, d, law, out);
-}
-
 void octahedron_contact_after_face_i(const Eigen::Matrix3d& qi, double R, const Eigen::Matrix3d& qj, double Rj,
                                      const Eigen::Vector3d& d, const Eigen::Vector3d& da, const ContactLaw& law,
                                      OctahedronContact& out) {

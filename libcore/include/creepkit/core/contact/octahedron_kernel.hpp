@@ -77,16 +77,12 @@ struct OctahedronContact {
   int n_facets;
 };
 
-/// octahedron_pair into an OctahedronContact. Never throws.
-void octahedron_contact(const Eigen::Matrix3d& q_i, double r_i, const Eigen::Matrix3d& q_j, double r_j,
-                        const Eigen::Vector3d& d_ij, const ContactLaw& law, OctahedronContact& out);
-
 /// √3 + 7e−15: a safe upper bound of the computed ‖Q_jᵀ(Q_i σ)‖∞ (≤ ‖σ‖₂ = √3 for exact rotations; the
 /// round-off of the rotation matrices is ~1e−16).
 inline constexpr double kOctahedronSqrt3Up = 1.73205080756888;
 
-/// The kernel's first two separating axes on their own, for a caller that sorts candidate pairs before the
-/// kernel: the face of grain a (rotation q_a, circumradius r_a) that faces grain b, σ = the signs of
+/// The kernel's first separating axis for one grain, on its own, for a caller that sorts candidate pairs
+/// before the kernel: the face of grain a (rotation q_a, circumradius r_a) that faces grain b, σ = the signs of
 /// x = Q_aᵀ d_ab in a's body frame (d_ab = r_b − r_a, or its negative: the sign does not matter), first
 /// against the bound ‖Q_bᵀ Q_a σ‖∞ ≤ √3 that needs no product with Q_b. Writes x; true if that axis separates
 /// the pair (the kernel then returns it as separated, V = 0, no flags). The kernel tests (i, j, d_ij) and then
@@ -104,9 +100,9 @@ inline constexpr double kOctahedronSqrt3Up = 1.73205080756888;
   return l1 >= r_a + r_b * std::max(std::max(std::abs(w.x()), std::abs(w.y())), std::abs(w.z()));
 }
 
-/// octahedron_contact for a pair whose circumspheres overlap (|d_ij| < r_i + r_j, so d_ij is finite) and that
-/// octahedron_facing_face_separates(q_i, r_i, q_j, r_j, d_ij, da) did not separate, with that da: bitwise the
-/// result of octahedron_contact.
+/// The kernel into an OctahedronContact, for a pair whose circumspheres overlap (|d_ij| < r_i + r_j, so d_ij
+/// is finite) and that octahedron_facing_face_separates(q_i, r_i, q_j, r_j, d_ij, da) did not separate, with
+/// that da: bitwise the values of octahedron_pair (the fields of OctahedronContact). Never throws.
 void octahedron_contact_after_face_i(const Eigen::Matrix3d& q_i, double r_i, const Eigen::Matrix3d& q_j, double r_j,
                                      const Eigen::Vector3d& d_ij, const Eigen::Vector3d& da, const ContactLaw& law,
                                      OctahedronContact& out);
