@@ -735,6 +735,193 @@ FacetChoice facets_from_vertices(const Table& ti, const Table& tj, const Eigen::
   return choice;
 }
 
+// ---- a vertex of one grain inside the other: the cone path -----------------------------------------------
+
+// Y's vertex v lies inside X. U, Y's half on v's side (z ≥ 0, z along v's axis from Y's centre), is the
+// pyramid of apex v over the square of v's four neighbours w_q. X ∩ U ⊂ P = X ∩ Y, and P = X ∩ U unless P
+// reaches z = 0; then X meets U's base, and (unless the base lies inside X, when no plane of X cuts U) some
+// point of X's surface in U has z = 0. So P = X ∩ U when every point of X's surface in U has z > 0: the
+// pieces of X's faces in U are then X's facets, and Y's lie on its four faces at v (all four carry one: v is
+// inside X), the flat of that vertex. On X's plane g, U's section is the polygon of the crossings of U's
+// lateral edges (v to the w_q beyond the plane) and of its base edges (between a w_q beyond and one not),
+// in the cyclic order of the w_q; X's face is the triangle of barycentric λ = σ_g ⊙ x / R ≥ 0, so the piece
+// is the section clipped by λ_m ≥ 0 (z carried along: ry (1 − t) on the lateral edge at v + t (w_q − v), 0
+// on the base). The pieces form X's connected cap in U, found face by face from the face of v's signs: from
+// a face with a piece, across each triangle edge the piece has a point on (λ_m = 0, set exactly by the
+// clipping); from one without, across each edge its section reaches beyond. (docs/contact-model.md, "A
+// vertex inside the other grain".) Every decision has a margin kConeMargin R (the w_q and v clear of the planes,
+// the points clear of λ_m = 0 and of z = 0): a pair within it of one returns false and takes the vertex
+// construction. a: Y's body axes in X's body frame (columns), c: Y's centre there, vy: v's index (2 axis +
+// [minus]), v inside X. Fills sx (X's facets, X's body frame) on success.
+constexpr double kConeMargin = 1e-9;
+
+// The eight σ_g·x (g = 4[σx<0] + 2[σy<0] + [σz<0]; g and 7 − g antipodal).
+inline void plane_sums(const Eigen::Vector3d& x, double* s) {
+  const double p = x.x() + x.y();
+  const double m = x.x() - x.y();
+  s[0] = p + x.z();
+  s[1] = p - x.z();
+  s[2] = m + x.z();
+  s[3] = m - x.z();
+  s[4] = -s[3];
+  s[5] = -s[2];
+  s[6] = -s[1];
+  s[7] = -s[0];
+}
+
+// A piece of a face under construction: λ_x, λ_y, λ_z and z of each point (at most 4 lateral + 4 base
+// crossings, + 1 per clipping edge, n ≤ 8 as a section of the four-sided pyramid has at most 5 points).
+struct ConePiece {
+  double l[4][12];
+  int n;
+};
+
+// Clip `in` by λ_m ≥ 0 into `out` (points strictly on one side: the caller's margin check). Branch-free
+// (the sides are data): every candidate is written, and the count moves by whether it is kept.
+inline void clip_piece(const ConePiece& in, int m, ConePiece& out) {
+  const double* x = in.l[m];
+  int r = 0;
+  for (int p = 0; p < in.n; ++p) {
+    const int p2 = p + 1 == in.n ? 0 : p + 1;
+    const bool keep = x[p] >= 0.0;
+    for (int c = 0; c < 4; ++c) out.l[c][r] = in.l[c][p];
+    r += keep ? 1 : 0;
+    const bool cut = keep != (x[p2] >= 0.0);
+    const double t = x[p] / (x[p] - x[p2]);  // (not used unless cut: then x[p] ≠ x[p2])
+    for (int c = 0; c < 4; ++c) out.l[c][r] = in.l[c][p] + t * (in.l[c][p2] - in.l[c][p]);
+    out.l[m][r] = 0.0;
+    r += cut ? 1 : 0;
+  }
+  out.n = r;
+}
+
+bool vertex_cone_facets(const Eigen::Matrix3d& a, const Eigen::Vector3d& c, double rx, double ry, int vy, Side& sx) {
+  const int k = vy >> 1;
+  const int l1 = k == 0 ? 1 : 0;
+  const int l2 = k == 2 ? 1 : 2;
+  const Eigen::Vector3d axis = kSign[vy & 1] * a.col(k);
+  const Eigen::Vector3d v = c + ry * axis;
+  // v's neighbours in cyclic order about the axis; U's lateral and base edges.
+  const Eigen::Vector3d w[4] = {c + ry * a.col(l1), c + ry * a.col(l2), c - ry * a.col(l1), c - ry * a.col(l2)};
+  const Eigen::Vector3d el[4] = {w[0] - v, w[1] - v, w[2] - v, w[3] - v};
+  const Eigen::Vector3d eb[4] = {w[1] - w[0], w[2] - w[1], w[3] - w[2], w[0] - w[3]};
+  double sv[8];
+  double sw[4][8];
+  plane_sums(v, sv);
+  for (int q = 0; q < 4; ++q) plane_sums(w[q], sw[q]);
+  const double clear_x = kConeMargin * rx;
+  const double clear_z = kConeMargin * ry;
+  const double inv_rx = 1.0 / rx;
+  std::uint32_t todo = 1u << ((v.x() < 0.0 ? 4 : 0) | (v.y() < 0.0 ? 2 : 0) | (v.z() < 0.0 ? 1 : 0));
+  std::uint32_t done = 0;
+  int n_pieces = 0;
+  while (todo != 0) {
+    const int g = std::countr_zero(todo);
+    todo &= todo - 1;
+    done |= 1u << g;
+    const double h = rx - sv[g];
+    double dw[4];
+    bool beyond[4];
+    bool clear = h >= clear_x;
+    for (int q = 0; q < 4; ++q) {
+      dw[q] = sw[q][g] - rx;
+      clear = clear && std::abs(dw[q]) >= clear_x;
+      beyond[q] = dw[q] > 0.0;
+    }
+    if (!clear) return false;
+    const double s0 = kSign[(g >> 2) & 1] * inv_rx;
+    const double s1 = kSign[(g >> 1) & 1] * inv_rx;
+    const double s2 = kSign[g & 1] * inv_rx;
+    ConePiece buf[2];
+    ConePiece* pc = &buf[0];
+    int n = 0;
+    const auto push = [&](const Eigen::Vector3d& x, double z) {
+      pc->l[0][n] = s0 * x.x();
+      pc->l[1][n] = s1 * x.y();
+      pc->l[2][n] = s2 * x.z();
+      pc->l[3][n] = z;
+      ++n;
+    };
+    // (branch-free: each candidate written, the count moved by whether it is one)
+    for (int q = 0; q < 4; ++q) {
+      const double t = h / (sw[q][g] - sv[g]);
+      push(v + t * el[q], ry * (1.0 - t));
+      n += beyond[q] ? 0 : -1;
+      const int q2 = (q + 1) & 3;
+      push(w[q] + (dw[q] / (dw[q] - dw[q2])) * eb[q], 0.0);
+      n += beyond[q] != beyond[q2] ? 0 : -1;
+    }
+    if (n == 0) continue;  // the plane does not cut U
+    pc->n = n;
+    // Clip by λ_m ≥ 0 where a point is beyond.
+    std::uint32_t neg[3] = {0, 0, 0};
+    bool ok = true;
+    for (int p = 0; p < n; ++p) {
+      for (int m = 0; m < 3; ++m) {
+        const double x = pc->l[m][p];
+        ok = ok && std::abs(x) >= kConeMargin;
+        neg[m] |= x < 0.0 ? 1u << p : 0u;
+      }
+    }
+    if (!ok) return false;
+    const std::uint32_t all = (1u << n) - 1;
+    bool empty = false;
+    for (int m = 0; m < 3; ++m) empty = empty || neg[m] == all;
+    bool clipped = false;
+    for (int m = 0; m < 3 && !empty && pc->n > 0; ++m) {
+      if (neg[m] == 0) continue;
+      if (clipped) {  // points cut on an earlier edge: clear of this one too
+        for (int p = 0; p < pc->n; ++p)
+          if (!(std::abs(pc->l[m][p]) >= kConeMargin)) return false;
+      }
+      ConePiece* next = pc == &buf[0] ? &buf[1] : &buf[0];
+      clip_piece(*pc, m, *next);
+      pc = next;
+      clipped = true;
+    }
+    if (empty || pc->n == 0) {
+      // No piece here: the faces across the edges the section goes beyond may have one.
+      for (int m = 0; m < 3; ++m) {
+        const int across = g ^ (4 >> m);
+        if (neg[m] != 0 && !((done >> across) & 1)) todo |= 1u << across;
+      }
+      continue;
+    }
+    // The cap goes on across each edge the piece has a point on (λ_m = 0 exactly: set by the clipping).
+    for (int m = 0; m < 3; ++m) {
+      if (neg[m] == 0) continue;
+      bool on = false;
+      for (int p = 0; p < pc->n; ++p) on = on || pc->l[m][p] == 0.0;
+      const int across = g ^ (4 >> m);
+      if (on && !((done >> across) & 1)) todo |= 1u << across;
+    }
+    if (n_pieces == 4) return false;
+    for (int p = 0; p < pc->n; ++p)
+      if (!(pc->l[3][p] >= clear_z)) return false;  // X's surface in U clear of z = 0
+    // The piece's twice area and twice first moment in (u, v) = (λ_y, λ_z), by the triangle fan.
+    const double* u = pc->l[1];
+    const double* vv = pc->l[2];
+    double a2 = 0.0;
+    V2 mm = V2{0.0, 0.0};
+    const V2 p0 = V2{u[0], vv[0]};
+    const V2 p03 = 3.0 * p0;
+    V2 ed = V2{u[1], vv[1]} - p0;
+    for (int q = 1; q + 1 < pc->n; ++q) {
+      const V2 f2 = V2{u[q + 1], vv[q + 1]} - p0;
+      const double tri = ed[0] * f2[1] - ed[1] * f2[0];
+      a2 += tri;
+      mm += tri * (p03 + ed + f2);
+      ed = f2;
+    }
+    const double turn = a2 < 0.0 ? -1.0 : 1.0;  // the section's order may be clockwise in (u, v) on this face
+    a2 *= turn;
+    mm *= turn;
+    add_to_side(a2, mm, kSign[(g >> 2) & 1], kSign[(g >> 1) & 1], kSign[g & 1], sx);
+    ++n_pieces;
+  }
+  return n_pieces > 0;
+}
+
 // The result of a pair separated by an edge×edge axis (in place: one named result keeps NRVO).
 inline void separated_result(PairResult& r) {
   r = PairResult{};
@@ -761,15 +948,19 @@ void octahedron_pair_after_faces(const Eigen::Matrix3d& qi, double R, const Eige
   // remaining face axes are skipped. Otherwise the face axes, the facing edge×edge axis, and — only after
   // the facets found no overlap (V > 0 proves there is none to find: most uncertain pairs overlap, and the
   // facets are needed for them anyway) — all edge×edge axes decide.
-  bool certain = R * l1b + Rj * l1a > (1.0 + 1e-12) * l1a * l1b;
-  for (int k = 0; k < 3 && !certain; ++k) {
+  // A vertex of j inside i, or of i inside j, is looked for first: then the cone path (vertex_cone_facets)
+  // may give P at once.
+  int vj_in_i = -1;  // j's vertex (2 axis + [minus]) inside i
+  for (int k = 0; k < 3 && vj_in_i < 0; ++k) {
     const Eigen::Vector3d ck = Rj * rm.col(k);
-    certain = sum_abs(da + ck) <= R || sum_abs(da - ck) <= R;
+    vj_in_i = sum_abs(da + ck) <= R ? 2 * k : (sum_abs(da - ck) <= R ? 2 * k + 1 : -1);
   }
-  for (int k = 0; k < 3 && !certain; ++k) {
+  int vi_in_j = -1;  // i's vertex inside j
+  for (int k = 0; k < 3 && vj_in_i < 0 && vi_in_j < 0; ++k) {
     const Eigen::Vector3d x = R * rm.row(k).transpose();
-    certain = sum_abs(x - db) <= Rj || sum_abs(x + db) <= Rj;
+    vi_in_j = sum_abs(x - db) <= Rj ? 2 * k : (sum_abs(x + db) <= Rj ? 2 * k + 1 : -1);
   }
+  const bool certain = vj_in_i >= 0 || vi_in_j >= 0 || R * l1b + Rj * l1a > (1.0 + 1e-12) * l1a * l1b;
   // Face axes (unless overlap is certain): i's planes σ·x ≤ R against j (support Rj ‖rmᵀσ‖∞), then j's
   // planes against i.
   if (!certain) {
@@ -804,15 +995,30 @@ void octahedron_pair_after_faces(const Eigen::Matrix3d& qi, double R, const Eige
   const double rin_i = R * kInvSqrt3;
   const double rin_j = Rj * kInvSqrt3;
   const Eigen::Matrix3d rmt = rm.transpose();  // i body → j body
-  Table ti;  // i's vertices against j's planes, i's frame
-  Table tj;  // j's vertices against i's planes, j's frame
-  fill_table(rm, da, R, rin_j, ti);
-  fill_table(rmt, -db, Rj, rin_i, tj);
-  fill_reach(tj, ti);
-  fill_reach(ti, tj);
   Side si;
   Side sj;
-  const FacetChoice choice = facets_from_vertices(ti, tj, rmt, R, Rj, si, sj);
+  FacetChoice choice;
+  if (vj_in_i >= 0 && vertex_cone_facets(rm, da, R, Rj, vj_in_i, si)) {
+    choice.both = false;
+    choice.skip_i = false;
+    choice.flat = 21 + vj_in_i;
+    sj.n_facets = 4;
+  } else if (vi_in_j >= 0 && vertex_cone_facets(rmt, -db, Rj, R, vi_in_j, sj)) {
+    choice.both = false;
+    choice.skip_i = true;
+    choice.flat = 21 + vi_in_j;
+    si.n_facets = 4;
+  } else {
+    si = Side{};
+    sj = Side{};
+    Table ti;  // i's vertices against j's planes, i's frame
+    Table tj;  // j's vertices against i's planes, j's frame
+    fill_table(rm, da, R, rin_j, ti);
+    fill_table(rmt, -db, Rj, rin_i, tj);
+    fill_reach(tj, ti);
+    fill_reach(ti, tj);
+    choice = facets_from_vertices(ti, tj, rmt, R, Rj, si, sj);
+  }
   r.flags |= si.flags | sj.flags;
   r.n_facets = si.n_facets + sj.n_facets;
   if (r.n_facets == 0) {

@@ -11,7 +11,10 @@
 // Algorithm: circumsphere reject; separating-axis test in i's body frame: the face of each grain that faces
 // the other (with a √3 bound first that needs no rotation product), then — unless a point common to both
 // grains is found — the other face axes and the edge×edge axis of the two facing edges; the remaining
-// edge×edge axes only if the facet construction finds no overlap. Then the facets of both grains come from
+// edge×edge axes only if the facet construction finds no overlap. When a vertex v of one grain lies inside
+// the other (found by that test), the other's facets are the pieces of its faces inside the first grain's
+// half on v's side (a pyramid), if none reaches that half's base (margin 1e−9 R; docs/contact-model.md, "A
+// vertex inside the other grain"). Otherwise the facets of both grains come from
 // the vertices of the overlap polyhedron P = i ∩ j, each computed once from a precomputed 6×8 vertex–plane
 // distance table per grain (own vertices against the other's planes, in the own body frame, built in
 // SSE2-width packets): the own vertices inside the other, and the ends of the part of each own edge inside
