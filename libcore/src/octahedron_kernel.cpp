@@ -776,23 +776,32 @@ struct ConePiece {
   int n;
 };
 
-// Clip `in` by λ_m ≥ 0 into `out` (points strictly on one side: the caller's margin check). Branch-free
-// (the sides are data): every candidate is written, and the count moves by whether it is kept.
-inline void clip_piece(const ConePiece& in, int m, ConePiece& out) {
-  const double* x = in.l[m];
-  int r = 0;
-  for (int p = 0; p < in.n; ++p) {
-    const int p2 = p + 1 == in.n ? 0 : p + 1;
-    const bool keep = x[p] >= 0.0;
-    for (int c = 0; c < 4; ++c) out.l[c][r] = in.l[c][p];
-    r += keep ? 1 : 0;
-    const bool cut = keep != (x[p2] >= 0.0);
-    const double t = x[p] / (x[p] - x[p2]);  // (not used unless cut: then x[p] ≠ x[p2])
+// Clip `in` (convex, counter- or clockwise) by λ_m ≥ 0 into `out`, given the mask of its points with λ_m < 0
+// (neither none nor all; every point clear of λ_m = 0: the caller's margin check). The points kept are one
+// cyclic run, entered and left across one edge each: out = the entry crossing, the run, the exit crossing.
+inline void clip_piece(const ConePiece& in, int m, std::uint32_t neg, ConePiece& out) {
+  const int n = in.n;
+  const std::uint32_t all = (1u << n) - 1;
+  const std::uint32_t keep = all & ~neg;
+  const std::uint32_t next_keep = ((keep >> 1) | (keep << (n - 1))) & all;  // bit p: point p + 1 kept
+  const int p_in = std::countr_zero(~keep & next_keep);  // edge (p_in, p_in + 1) enters the kept run
+  const int p_out = std::countr_zero(keep & ~next_keep);  // edge (p_out, p_out + 1) leaves it
+  const auto cross = [&](int p, int r) {
+    const int p2 = p + 1 == n ? 0 : p + 1;
+    const double x = in.l[m][p];
+    const double t = x / (x - in.l[m][p2]);
     for (int c = 0; c < 4; ++c) out.l[c][r] = in.l[c][p] + t * (in.l[c][p2] - in.l[c][p]);
     out.l[m][r] = 0.0;
-    r += cut ? 1 : 0;
+  };
+  cross(p_in, 0);
+  int r = 1;
+  for (int p = p_in + 1 == n ? 0 : p_in + 1;; p = p + 1 == n ? 0 : p + 1) {
+    for (int c = 0; c < 4; ++c) out.l[c][r] = in.l[c][p];
+    ++r;
+    if (p == p_out) break;
   }
-  out.n = r;
+  cross(p_out, r);
+  out.n = r + 1;
 }
 
 bool vertex_cone_facets(const Eigen::Matrix3d& a, const Eigen::Vector3d& c, double rx, double ry, int vy, Side& sx) {
@@ -855,27 +864,38 @@ bool vertex_cone_facets(const Eigen::Matrix3d& a, const Eigen::Vector3d& c, doub
     pc->n = n;
     // Clip by λ_m ≥ 0 where a point is beyond.
     std::uint32_t neg[3] = {0, 0, 0};
-    bool ok = true;
+    bool near = false;
     for (int p = 0; p < n; ++p) {
       for (int m = 0; m < 3; ++m) {
         const double x = pc->l[m][p];
-        ok = ok && std::abs(x) >= kConeMargin;
-        neg[m] |= x < 0.0 ? 1u << p : 0u;
+        near |= std::abs(x) < kConeMargin;
+        neg[m] |= static_cast<std::uint32_t>(x < 0.0) << p;
       }
     }
-    if (!ok) return false;
+    if (near) return false;
     const std::uint32_t all = (1u << n) - 1;
     bool empty = false;
     for (int m = 0; m < 3; ++m) empty = empty || neg[m] == all;
     bool clipped = false;
     for (int m = 0; m < 3 && !empty && pc->n > 0; ++m) {
       if (neg[m] == 0) continue;
-      if (clipped) {  // points cut on an earlier edge: clear of this one too
-        for (int p = 0; p < pc->n; ++p)
-          if (!(std::abs(pc->l[m][p]) >= kConeMargin)) return false;
+      std::uint32_t cut = neg[m];
+      if (clipped) {  // points cut on an earlier edge: clear of this one too, and the mask anew
+        cut = 0;
+        bool close = false;
+        for (int p = 0; p < pc->n; ++p) {
+          close |= std::abs(pc->l[m][p]) < kConeMargin;
+          cut |= static_cast<std::uint32_t>(pc->l[m][p] < 0.0) << p;
+        }
+        if (close) return false;
+        if (cut == 0) continue;
+        if (cut == (1u << pc->n) - 1) {
+          pc->n = 0;
+          break;
+        }
       }
       ConePiece* next = pc == &buf[0] ? &buf[1] : &buf[0];
-      clip_piece(*pc, m, *next);
+      clip_piece(*pc, m, cut, *next);
       pc = next;
       clipped = true;
     }
@@ -891,7 +911,7 @@ bool vertex_cone_facets(const Eigen::Matrix3d& a, const Eigen::Vector3d& c, doub
     for (int m = 0; m < 3; ++m) {
       if (neg[m] == 0) continue;
       bool on = false;
-      for (int p = 0; p < pc->n; ++p) on = on || pc->l[m][p] == 0.0;
+      for (int p = 0; p < pc->n; ++p) on |= pc->l[m][p] == 0.0;
       const int across = g ^ (4 >> m);
       if (on && !((done >> across) & 1)) todo |= 1u << across;
     }
