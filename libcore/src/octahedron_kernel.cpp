@@ -745,8 +745,7 @@ FacetChoice facets_from_vertices(const Table& ti, const Table& tj, const Eigen::
 // inside X), the flat of that vertex. On X's plane g, U's section is the polygon of the crossings of U's
 // lateral edges (v to the w_q beyond the plane) and of its base edges (between a w_q beyond and one not),
 // in the cyclic order of the w_q; X's face is the triangle of barycentric λ = σ_g ⊙ x / R ≥ 0, so the piece
-// is the section clipped by λ_m ≥ 0 (z carried along: ry (1 − t) on the lateral edge at v + t (w_q − v), 0
-// on the base). The pieces form X's connected cap in U, found face by face from the face of v's signs: from
+// is the section clipped by λ_m ≥ 0. The pieces form X's connected cap in U, found face by face from the face of v's signs: from
 // a face with a piece, across each triangle edge the piece has a point on (λ_m = 0, set exactly by the
 // clipping); from one without, across each edge its section reaches beyond. (docs/contact-model.md, "A
 // vertex inside the other grain".) Every decision has a margin kConeMargin R (the w_q and v clear of the planes,
@@ -769,10 +768,10 @@ inline void plane_sums(const Eigen::Vector3d& x, double* s) {
   s[7] = -s[0];
 }
 
-// A piece of a face under construction: λ_x, λ_y, λ_z and z of each point (at most 4 lateral + 4 base
+// A piece of a face under construction: λ_x, λ_y, λ_z of each point (at most 4 lateral + 4 base
 // crossings, + 1 per clipping edge, n ≤ 8 as a section of the four-sided pyramid has at most 5 points).
 struct ConePiece {
-  double l[4][12];
+  double l[3][12];
   int n;
 };
 
@@ -790,13 +789,13 @@ inline void clip_piece(const ConePiece& in, int m, std::uint32_t neg, ConePiece&
     const int p2 = p + 1 == n ? 0 : p + 1;
     const double x = in.l[m][p];
     const double t = x / (x - in.l[m][p2]);
-    for (int c = 0; c < 4; ++c) out.l[c][r] = in.l[c][p] + t * (in.l[c][p2] - in.l[c][p]);
+    for (int c = 0; c < 3; ++c) out.l[c][r] = in.l[c][p] + t * (in.l[c][p2] - in.l[c][p]);
     out.l[m][r] = 0.0;
   };
   cross(p_in, 0);
   int r = 1;
   for (int p = p_in + 1 == n ? 0 : p_in + 1;; p = p + 1 == n ? 0 : p + 1) {
-    for (int c = 0; c < 4; ++c) out.l[c][r] = in.l[c][p];
+    for (int c = 0; c < 3; ++c) out.l[c][r] = in.l[c][p];
     ++r;
     if (p == p_out) break;
   }
@@ -844,20 +843,19 @@ bool vertex_cone_facets(const Eigen::Matrix3d& a, const Eigen::Vector3d& c, doub
     ConePiece buf[2];
     ConePiece* pc = &buf[0];
     int n = 0;
-    const auto push = [&](const Eigen::Vector3d& x, double z) {
+    const auto push = [&](const Eigen::Vector3d& x) {
       pc->l[0][n] = s0 * x.x();
       pc->l[1][n] = s1 * x.y();
       pc->l[2][n] = s2 * x.z();
-      pc->l[3][n] = z;
       ++n;
     };
     // (branch-free: each candidate written, the count moved by whether it is one)
     for (int q = 0; q < 4; ++q) {
       const double t = h / (sw[q][g] - sv[g]);
-      push(v + t * el[q], ry * (1.0 - t));
+      push(v + t * el[q]);
       n += beyond[q] ? 0 : -1;
       const int q2 = (q + 1) & 3;
-      push(w[q] + (dw[q] / (dw[q] - dw[q2])) * eb[q], 0.0);
+      push(w[q] + (dw[q] / (dw[q] - dw[q2])) * eb[q]);
       n += beyond[q] != beyond[q2] ? 0 : -1;
     }
     if (n == 0) continue;  // the plane does not cut U
@@ -916,8 +914,14 @@ bool vertex_cone_facets(const Eigen::Matrix3d& a, const Eigen::Vector3d& c, doub
       if (on && !((done >> across) & 1)) todo |= 1u << across;
     }
     if (n_pieces == 4) return false;
-    for (int p = 0; p < pc->n; ++p)
-      if (!(pc->l[3][p] >= clear_z)) return false;  // X's surface in U clear of z = 0
+    // X's surface in U clear of z = 0: z = axis·(x − c), x = R σ ⊙ λ.
+    const double za = axis.x() * rx * kSign[(g >> 2) & 1];
+    const double zb = axis.y() * rx * kSign[(g >> 1) & 1];
+    const double zc = axis.z() * rx * kSign[g & 1];
+    const double zmin = axis.dot(c) + clear_z;
+    bool below = false;
+    for (int p = 0; p < pc->n; ++p) below |= !(za * pc->l[0][p] + zb * pc->l[1][p] + zc * pc->l[2][p] >= zmin);
+    if (below) return false;
     // The piece's twice area and twice first moment in (u, v) = (λ_y, λ_z), by the triangle fan.
     const double* u = pc->l[1];
     const double* vv = pc->l[2];
@@ -933,7 +937,7 @@ bool vertex_cone_facets(const Eigen::Matrix3d& a, const Eigen::Vector3d& c, doub
       mm += tri * (p03 + ed + f2);
       ed = f2;
     }
-    const double turn = a2 < 0.0 ? -1.0 : 1.0;  // the section's order may be clockwise in (u, v) on this face
+    const double turn = std::copysign(1.0, a2);  // the section's order may be clockwise in (u, v) on this face
     a2 *= turn;
     mm *= turn;
     add_to_side(a2, mm, kSign[(g >> 2) & 1], kSign[(g >> 1) & 1], kSign[g & 1], sx);
