@@ -745,12 +745,12 @@ FacetChoice facets_from_vertices(const Table& ti, const Table& tj, const Eigen::
 // inside X), the flat of that vertex. On X's plane g, U's section is the polygon of the crossings of U's
 // lateral edges (v to the w_q beyond the plane) and of its base edges (between a w_q beyond and one not),
 // in the cyclic order of the w_q; X's face is the triangle of barycentric λ = σ_g ⊙ x / R ≥ 0, so the piece
-// is the section clipped by λ_m ≥ 0. The pieces form X's connected cap in U, found face by face from the face of v's signs: from
-// a face with a piece, across each triangle edge the piece has a point on (λ_m = 0, set exactly by the
-// clipping); from one without, across each edge its section reaches beyond. (docs/contact-model.md, "A
-// vertex inside the other grain".) Every decision has a margin kConeMargin R (the w_q and v clear of the planes,
-// the points clear of λ_m = 0 and of z = 0): a pair within it of one returns false and takes the vertex
-// construction. a: Y's body axes in X's body frame (columns), c: Y's centre there, vy: v's index (2 axis +
+// is the section clipped by λ_m ≥ 0. The pieces form X's connected cap in U, found face by face from the
+// face of v's signs: from a face with a piece, across each triangle edge the piece has a point on (λ_m = 0,
+// set exactly by the clipping); from one without, across each edge its section reaches beyond
+// (docs/contact-model.md, "A vertex inside the other grain"). Every decision has a margin kConeMargin R (the
+// w_q and v clear of the planes, the points clear of λ_m = 0 and of z = 0): a pair within it of one returns
+// false and takes the vertex construction. a: Y's body axes in X's body frame (columns), c: Y's centre there, vy: v's index (2 axis +
 // [minus]), v inside X. Fills sx (X's facets, X's body frame) on success.
 constexpr double kConeMargin = 1e-9;
 
@@ -768,8 +768,10 @@ inline void plane_sums(const Eigen::Vector3d& x, double* s) {
   s[7] = -s[0];
 }
 
-// A piece of a face under construction: λ_x, λ_y, λ_z of each point (at most 4 lateral + 4 base
-// crossings, + 1 per clipping edge, n ≤ 8 as a section of the four-sided pyramid has at most 5 points).
+// A piece of a face under construction: λ_x, λ_y, λ_z of each point. A section has at most 5 points (4
+// lateral crossings, or 3 and 2 base ones, …; two opposite w_q beyond and two not would give 6, which the
+// margins rule out: the base's centre, Y's centre, would lie on both sides), the branch-free writes go one
+// further, and each clipping edge adds at most 1: 12 is room enough.
 struct ConePiece {
   double l[3][12];
   int n;
