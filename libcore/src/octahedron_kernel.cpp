@@ -270,15 +270,14 @@ inline void add_to_side(double a2, V2 mm, double sx, double sy, double sz, Side&
   ++side.n_facets;
 }
 
-// One facet of the own face of signs (sx, sy, sz): the triangle fan of its barycentric polygon pp[0..cnt)
-// (counter-clockwise in (u, v), cnt ≥ 3) added to the side's sums.
-inline void add_facet(const V2* pp, int cnt, double sx, double sy, double sz, Side& side) {
-  // Triangle fan in (u, v): twice the area and twice the first moment, relative to the face.
+// The triangle fan of a polygon pp[0..cnt) in (u, v) (cnt ≥ 3): twice its signed area a2 and twice its first
+// moment mm, relative to the face (positive for counter-clockwise order).
+inline void fan_sums(const V2* pp, int cnt, double& a2, V2& mm) {
   const V2 p0 = pp[0];
   const V2 p03 = 3.0 * p0;
   V2 e = pp[1] - p0;
-  double a2 = 0.0;
-  V2 mm = V2{0.0, 0.0};
+  a2 = 0.0;
+  mm = V2{0.0, 0.0};
   for (int k = 1; k + 1 < cnt; ++k) {
     const V2 f2 = pp[k + 1] - p0;
     const double tri = e[0] * f2[1] - e[1] * f2[0];
@@ -286,6 +285,14 @@ inline void add_facet(const V2* pp, int cnt, double sx, double sy, double sz, Si
     mm += tri * (p03 + e + f2);
     e = f2;
   }
+}
+
+// One facet of the own face of signs (sx, sy, sz): the triangle fan of its barycentric polygon pp[0..cnt)
+// (counter-clockwise in (u, v), cnt ≥ 3) added to the side's sums.
+inline void add_facet(const V2* pp, int cnt, double sx, double sy, double sz, Side& side) {
+  double a2;
+  V2 mm;
+  fan_sums(pp, cnt, a2, mm);
   add_to_side(a2, mm, sx, sy, sz, side);
 }
 
@@ -925,20 +932,11 @@ bool vertex_cone_facets(const Eigen::Matrix3d& a, const Eigen::Vector3d& c, doub
     for (int p = 0; p < pc->n; ++p) below |= !(za * pc->l[0][p] + zb * pc->l[1][p] + zc * pc->l[2][p] >= zmin);
     if (below) return false;
     // The piece's twice area and twice first moment in (u, v) = (λ_y, λ_z), by the triangle fan.
-    const double* u = pc->l[1];
-    const double* vv = pc->l[2];
-    double a2 = 0.0;
-    V2 mm = V2{0.0, 0.0};
-    const V2 p0 = V2{u[0], vv[0]};
-    const V2 p03 = 3.0 * p0;
-    V2 ed = V2{u[1], vv[1]} - p0;
-    for (int q = 1; q + 1 < pc->n; ++q) {
-      const V2 f2 = V2{u[q + 1], vv[q + 1]} - p0;
-      const double tri = ed[0] * f2[1] - ed[1] * f2[0];
-      a2 += tri;
-      mm += tri * (p03 + ed + f2);
-      ed = f2;
-    }
+    V2 pp[12];
+    for (int p = 0; p < pc->n; ++p) pp[p] = V2{pc->l[1][p], pc->l[2][p]};
+    double a2;
+    V2 mm;
+    fan_sums(pp, pc->n, a2, mm);
     const double turn = std::copysign(1.0, a2);  // the section's order may be clockwise in (u, v) on this face
     a2 *= turn;
     mm *= turn;
