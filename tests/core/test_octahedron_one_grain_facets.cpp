@@ -9,6 +9,7 @@
 #include "creepkit/core/shapes/convex_polyhedron.hpp"
 #include "creepkit/core/shapes/grain_geometry.hpp"
 #include "test_pair_kernel_reference.hpp"
+#include "support/rotation_between.hpp"
 
 #include <gtest/gtest.h>
 
@@ -53,7 +54,7 @@ PairResult expect_matches_general(const ConvexPolyhedron& oi, const Quaterniond&
 
 // The rotation taking body vector `from` to lab `to`, then turned by `twist` about `to`.
 Quaterniond aim(const Vector3d& from, const Vector3d& to, double twist) {
-  return Quaterniond(AngleAxisd(twist, to.normalized())) * Quaterniond::FromTwoVectors(from, to);
+  return Quaterniond(AngleAxisd(twist, to.normalized())) * creepkit::test::rotation_between(from, to);
 }
 
 const Vector3d kN = Vector3d(1, 1, 1).normalized();  // i's face (+,+,+) normal

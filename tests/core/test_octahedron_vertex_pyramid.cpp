@@ -11,6 +11,7 @@
 #include "creepkit/core/shapes/convex_polyhedron.hpp"
 #include "creepkit/core/shapes/grain_geometry.hpp"
 #include "test_pair_kernel_reference.hpp"
+#include "support/rotation_between.hpp"
 
 #include <gtest/gtest.h>
 
@@ -101,8 +102,9 @@ TEST(OctahedronVertexPyramid, RandomTiltedVertexIntoFaceMatchesLabPyramidAndGene
     const Vector3d tilt_axis = n.cross(n.unitOrthogonal()).normalized();
     const Vector3d dir = AngleAxisd((M_PI / 6.0) * u_tilt, AngleAxisd(2.0 * M_PI * u_tilt_azimuth, n) * tilt_axis) * (-n);
     // (normalised, as the kernels normalise q)
-    const Quaterniond qy =
-        (Quaterniond(AngleAxisd(2.0 * M_PI * u_twist, dir)) * Quaterniond::FromTwoVectors(axis_body, dir)).normalized();
+    const Quaterniond qy = (Quaterniond(AngleAxisd(2.0 * M_PI * u_twist, dir)) *
+                            creepkit::test::rotation_between(axis_body, dir))
+                               .normalized();
     const double depth = std::exp(std::log(1e-4) + u_depth * (std::log(5e-2) - std::log(1e-4)));
     const Vector3d apex = spot - depth * n;
     const Vector3d r_y = apex - R * dir;

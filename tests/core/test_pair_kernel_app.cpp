@@ -1,6 +1,7 @@
 // Tests of what creepkit-contact prints (apps/contact/contact_report.hpp): the JSON of one pair against
 // the exact vertex–face answer of physics.md §2.6 and the law U = Y V²/(2 V_p).
 #include "../../apps/contact/contact_report.hpp"
+#include "support/rotation_between.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -12,8 +13,8 @@ using creepkit::app::contact_report;
 
 TEST(ContactReport, VertexFacePairPrintsExactVolumeEnergyAndForces) {
   // j's face (+,+,+) turned towards i's vertex +x: rotate (1,1,1)/√3 onto (−1,0,0).
-  const Eigen::Quaterniond qj = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d(1, 1, 1).normalized(),
-                                                                    Eigen::Vector3d(-1, 0, 0));
+  const Eigen::Quaterniond qj = creepkit::test::rotation_between(Eigen::Vector3d(1, 1, 1).normalized(),
+                                                                   Eigen::Vector3d(-1, 0, 0));
   ContactInput in;
   const double delta = 0.02;
   in.r_i = Eigen::Vector3d(0.3, -0.2, 0.1);

@@ -8,6 +8,7 @@
 #include "creepkit/core/shapes/convex_polyhedron.hpp"
 #include "creepkit/core/shapes/grain_geometry.hpp"
 #include "test_pair_kernel_reference.hpp"
+#include "support/rotation_between.hpp"
 
 #include <gtest/gtest.h>
 
@@ -138,7 +139,7 @@ TEST(OctahedronKernel, VertexIntoFaceGivesTwoThirdsDeltaCubed) {
   // δ the depth along the vertex axis, which is j's x axis turned onto i's face normal.
   const ConvexPolyhedron o = make_octahedron();
   const Vector3d n = Vector3d(1, 1, 1).normalized();
-  const Quaterniond qj = Quaterniond::FromTwoVectors(Vector3d::UnitX(), n);
+  const Quaterniond qj = creepkit::test::rotation_between(Vector3d::UnitX(), n);
   for (double delta : {1e-3, 1e-2, 0.1}) {
     const Vector3d d = (0.5 + o.circumradius() - delta) * n;
     const PairResult r =

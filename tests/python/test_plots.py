@@ -20,6 +20,7 @@ import subprocess
 import sys
 import tempfile
 import unittest
+from unittest import mock
 
 import matplotlib
 
@@ -31,6 +32,8 @@ import numpy as np  # noqa: E402
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 PLOTS = os.path.join(ROOT, "scripts", "plots")
 PY = "/usr/bin/python3"
+sys.path.insert(0, PLOTS)
+import creepkit_plot  # noqa: E402  (the module every script imports as cp: the same object in-process)
 
 TAU1 = 500.0  # t_0, the synthetic runs' tau_1
 LAW = {"gamma_0": 2.0e-4, "tau_1": TAU1, "gamma_1": 3.0e-5, "tau_2": 800.0}
@@ -290,6 +293,17 @@ class FigureScripts(unittest.TestCase):
     def tearDownClass(cls):
         cls.tmp.cleanup()
 
+    def setUp(self):
+        # In-process main() calls are checked on the figure they return. Writing PREFIX.png and PREFIX.pdf is
+        # checked by the command-line runs (every script: test_EveryScriptWritesNonTrivialPngAndPdf), so here
+        # save() only records its prefix: each write renders the figure four times (two formats, each with a
+        # tight bounding box), about 0.6 s, and there are 17 in-process calls.
+        self.saved = []
+        patcher = mock.patch.object(creepkit_plot, "save",
+                                    side_effect=lambda fig, prefix, name: self.saved.append((prefix, name)))
+        patcher.start()
+        self.addCleanup(patcher.stop)
+
     def tearDown(self):
         plt.close("all")
 
@@ -417,6 +431,7 @@ class FigureScripts(unittest.TestCase):
         mod = load_script("fig1a_gamma")
         files = self.s_files(1e-4)
         fig = mod.main(files + ["--fit", self.fit, "--out", self.out("fig1a")])
+        self.assertEqual(self.saved, [(self.out("fig1a"), "fig1a_gamma")])
         self.assertEqual(fig.axes[0].get_xscale(), "log")
         for path, P, s, law, *_ in self.fit_runs[:3]:
             fit = line_by_gid(fig, f"fit:{path}")
@@ -642,6 +657,7 @@ class FigureScripts(unittest.TestCase):
                 fig = load_script(script).main(args + ["--out", self.out("overlap_" + script)])
                 ax = fig.axes[0]
                 self.assertEqual(len(ax.child_axes), 1)
+                fig.canvas.draw()  # places the legend (loc="best") as a saved figure has it
                 r = fig.canvas.get_renderer()
                 leg = ax.get_legend().get_window_extent(r)
                 ins = ax.child_axes[0].get_position().transformed(fig.transFigure)
