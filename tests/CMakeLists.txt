@@ -77,7 +77,22 @@ function(creepkit_test_exe name dir label)
       endforeach()
     endif()
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label}
+    # One ctest test per GoogleTest test, except the suites listed in CREEPKIT_ONE_PROCESS_SUITES_<program>:
+    # those share an expensive SetUpTestSuite (a whole study run) and their tests build on one another, so
+    # each such suite is one ctest test, all its tests in one process, as it was written to run.
+    set(_whole "${CREEPKIT_ONE_PROCESS_SUITES_${name}}")
+    set(_filter "*")
+    if(_whole)
+      list(TRANSFORM _whole APPEND ".*" OUTPUT_VARIABLE _patterns)
+      list(JOIN _patterns ":" _joined)
+      set(_filter "-${_joined}")
+      foreach(_suite IN LISTS _whole)
+        add_test(NAME ${name}.${_suite} COMMAND ${name} --gtest_filter=${_suite}.*
+                 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+        set_tests_properties(${name}.${_suite} PROPERTIES LABELS ${label})
+      endforeach()
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${_filter}" PROPERTIES LABELS ${label}
                          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endif()
 endfunction()
@@ -91,6 +106,7 @@ creepkit_test_exe(test_analysis_slow analysis_slow slow creepkit::analysis)
 if(CREEPKIT_BUILD_APPS)
   creepkit_test_exe(test_apps apps fast creepkit_app_common)
   add_dependencies(test_apps creepkit-analyze creepkit-fit creepkit-export)   # the command-line tests run the built program
+  set(CREEPKIT_ONE_PROCESS_SUITES_test_apps_slow StudyEndToEnd)   # 6 tests on one study run (3-4 s each)
   creepkit_test_exe(test_apps_slow apps_slow slow creepkit::io)
   if(TARGET test_apps_slow)
     add_dependencies(test_apps_slow creepkit-creep creepkit-jam creepkit-study creepkit-analyze creepkit-fit)
