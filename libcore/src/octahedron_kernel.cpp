@@ -757,8 +757,8 @@ FacetChoice facets_from_vertices(const Table& ti, const Table& tj, const Eigen::
 // set exactly by the clipping); from one without, across each edge its section reaches beyond
 // (docs/contact-model.md, "A vertex inside the other grain"). Every decision has a margin kConeMargin R (the
 // w_q and v clear of the planes, the points clear of λ_m = 0 and of z = 0): a pair within it of one returns
-// false and takes the vertex construction. a: Y's body axes in X's body frame (columns), c: Y's centre there, vy: v's index (2 axis +
-// [minus]), v inside X. Fills sx (X's facets, X's body frame) on success.
+// false and takes the vertex construction. a: Y's body axes in X's body frame (columns), c: Y's centre
+// there, vy: v's index (2 axis + [minus]), v inside X. Fills sx (X's facets, X's body frame) on success.
 constexpr double kConeMargin = 1e-9;
 
 // The eight σ_g·x (g = 4[σx<0] + 2[σy<0] + [σz<0]; g and 7 − g antipodal).
