@@ -10,3 +10,11 @@ void catch_stop_signals();
 int stop_signal();
 
 }  // namespace creepkit::app
+
+namespace creepkit::app {
+
+/// Exit status of a run stopped by --stop-at-step: its checkpoint is written and --resume continues it
+/// (0 is a finished run, 128 + s a run stopped by signal s).
+inline constexpr int kExitStoppedAtStep = 3;
+
+}  // namespace creepkit::app

@@ -13,6 +13,7 @@
 #include "creepkit/core/dynamics/builtin_backend.hpp"
 #include "creepkit/core/dynamics/integrator_factory.hpp"
 #include "creepkit/core/strain.hpp"
+#include "creepkit/io/checkpoint.hpp"
 #include "creepkit/io/packing_file.hpp"
 #include "creepkit/io/trajectory_observer.hpp"
 
@@ -41,7 +42,8 @@ using app::parse_checkpoint_every;
 // status line (otherwise) on stderr.
 class RunControl final : public core::Observer {
  public:
-  RunControl(CheckpointEvery every, bool quiet, bool tty) : every_(every), quiet_(quiet), tty_(tty) {}
+  RunControl(CheckpointEvery every, std::uint64_t stop_at_step, bool quiet, bool tty)
+      : every_(every), stop_at_step_(stop_at_step), quiet_(quiet), tty_(tty) {}
 
   void on_start(const core::RunInfo& info) override {
     step0_ = info.start_step;
@@ -59,6 +61,10 @@ class RunControl final : public core::Observer {
     signal_ = app::stop_signal();
     const double since = std::chrono::duration<double>(now - last_ckpt_).count();
     if (signal_) return core::Action::kCheckpointAndStop;
+    if (stop_at_step_ > 0 && p.step >= stop_at_step_) {
+      stopped_at_step_ = true;
+      return core::Action::kCheckpointAndStop;
+    }
     const bool due = app::checkpoint_due(every_, static_cast<std::int64_t>(p.steps_since_checkpoint), since);
     if (!quiet_ && std::chrono::duration<double>(now - last_report_).count() >= (tty_ ? 0.5 : 30.0)) {
       last_report_ = now;
@@ -76,10 +82,13 @@ class RunControl final : public core::Observer {
   }
 
   int signal() const { return signal_; }
+  bool stopped_at_step() const { return stopped_at_step_; }
 
  private:
   CheckpointEvery every_;
+  std::uint64_t stop_at_step_;
   bool quiet_, tty_;
+  bool stopped_at_step_ = false;
   bool started_ = false;
   int signal_ = 0;
   std::chrono::steady_clock::time_point wall0_, last_ckpt_, last_report_;
@@ -104,6 +113,7 @@ int main(int argc, char** argv) {
     double D_g = 1.0, D_r = 0.0, D_c = 1.0;
     int per_decade = 20;
     bool resume = false;
+    std::uint64_t stop_at_step = 0;
     const std::string integrator_help = "time integrator: " + integrator_list() + " (heun is the reference, physics.md 5.2)";
     po::options_description desc("Options (all times in simulation units t_0 = D_g/(Y d_p) in Mode B; stresses in Y)");
     desc.add_options()                                                                                      //
@@ -126,6 +136,9 @@ int main(int argc, char** argv) {
          "checkpoint interval: wall time (10min, 90s) or steps (5000steps); also on SIGINT/SIGTERM")  //
         ("checkpoint", po::value<std::string>(&ckpt_path), "checkpoint file (default OUTPUT.ckpt)")  //
         ("resume", po::bool_switch(&resume), "continue from the checkpoint; refuses changed options")  //
+        ("stop-at-step", po::value<std::uint64_t>(&stop_at_step)->default_value(0),
+         "checkpoint and exit with status 3 once this step is reached (0 = run to the end); --resume continues "
+         "bit for bit, and this option is not one the resume compares")  //
         ("skin", po::value<double>(&skin)->default_value(0.0), "neighbour-list skin [d_p]; 0 = the packing's (else 0.3)");
     app::add_common_options(desc, common);
     po::options_description hidden;
@@ -200,17 +213,30 @@ int main(int argc, char** argv) {
     std::unique_ptr<io::TrajectoryObserver> trajectory;
     if (resume) {
       core::ResumePoint point;
+      if (stop_at_step > 0 && fs::exists(ckpt_path)) {  // refused before the trajectory is touched
+        const std::uint64_t at = io::read_checkpoint(ckpt_path).state.step;
+        if (stop_at_step <= at)
+          throw po::error("--stop-at-step " + std::to_string(stop_at_step) + " is not after the checkpoint's step " +
+                          std::to_string(at));
+      }
       trajectory = io::TrajectoryObserver::resume(tc, point);
       start.resume = std::move(point);
     } else {
       trajectory = io::TrajectoryObserver::create(tc);
     }
     const bool tty = ::isatty(2) && !common.quiet;
-    RunControl control(ckpt_every, common.quiet, tty);
+    RunControl control(ckpt_every, stop_at_step, common.quiet, tty);
     core::Observer* const observers[] = {trajectory.get(), &control};
     app::catch_stop_signals();
     core::OverdampedBackend backend;
     const core::CreepResult res = backend.creep(cp, start, observers);
+    if (!res.completed && control.stopped_at_step()) {
+      if (!common.quiet)
+        std::fprintf(stderr, "%s%s: stopped at step %llu (t = %.6g) as asked; checkpoint written to %s; continue with --resume\n",
+                     tty ? "\n" : "", app.c_str(), static_cast<unsigned long long>(res.end.state.step), res.end.state.time,
+                     ckpt_path.c_str());
+      return app::kExitStoppedAtStep;
+    }
     if (!res.completed) {
       const int sig = control.signal();
       if (!common.quiet)

@@ -44,9 +44,10 @@ json matrix_json(const Eigen::Matrix3d& m) {
 // checkpoint and stop on SIGINT/SIGTERM. Checkpoints are written by `write`.
 class JamControl final : public creepkit::core::Observer {
  public:
-  JamControl(creepkit::app::CheckpointEvery every, bool quiet, bool tty,
+  JamControl(creepkit::app::CheckpointEvery every, std::int64_t stop_at_iteration, bool quiet, bool tty,
              std::function<void(const creepkit::core::JammingCheckpoint&)> write)
-      : every_(every), quiet_(quiet), tty_(tty), write_(std::move(write)), last_ckpt_(std::chrono::steady_clock::now()) {}
+      : every_(every), stop_at_(stop_at_iteration), quiet_(quiet), tty_(tty), write_(std::move(write)),
+        last_ckpt_(std::chrono::steady_clock::now()) {}
   creepkit::core::Action on_progress(const creepkit::core::Progress& p) override {
     using creepkit::core::Action;
     const creepkit::core::JammingProgress& g = p.jamming;
@@ -56,6 +57,10 @@ class JamControl final : public creepkit::core::Observer {
                    g.residuals.moment, g.residuals.stress, tty_ ? "   " : "\n");
     signal_ = creepkit::app::stop_signal();
     if (signal_) return Action::kCheckpointAndStop;
+    if (stop_at_ > 0 && g.iteration >= stop_at_) {
+      stopped_at_step_ = true;
+      return Action::kCheckpointAndStop;
+    }
     const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_ckpt_).count();
     return creepkit::app::checkpoint_due(every_, static_cast<std::int64_t>(p.steps_since_checkpoint), since)
                ? Action::kCheckpoint
@@ -67,10 +72,13 @@ class JamControl final : public creepkit::core::Observer {
     last_ckpt_ = std::chrono::steady_clock::now();
   }
   int signal() const { return signal_; }
+  bool stopped_at_step() const { return stopped_at_step_; }
 
  private:
   creepkit::app::CheckpointEvery every_;
+  std::int64_t stop_at_;
   bool quiet_, tty_;
+  bool stopped_at_step_ = false;
   std::function<void(const creepkit::core::JammingCheckpoint&)> write_;
   std::chrono::steady_clock::time_point last_ckpt_;
   int signal_ = 0;
@@ -155,6 +163,7 @@ int main(int argc, char** argv) {
     double pressure = 0.0, phi0 = 0.3, modulus = 1.0;
     std::string shape = "octahedron", output, summary_path, ckpt_every_s = "10min", ckpt_path;
     bool resume = false;
+    std::int64_t stop_at_iteration = 0;
     core::JammingParams jp;
     double fire_dt_max = 1.0;
     std::int64_t rsa_attempts = 10000000;
@@ -177,7 +186,10 @@ int main(int argc, char** argv) {
         ("checkpoint-every", po::value<std::string>(&ckpt_every_s)->default_value("10min"),
          "checkpoint interval: wall time (10min, 90s) or FIRE iterations (5000steps); also on SIGINT/SIGTERM")  //
         ("checkpoint", po::value<std::string>(&ckpt_path), "checkpoint file (default OUTPUT.ckpt; removed once the packing is written)")  //
-        ("resume", po::bool_switch(&resume), "continue from the checkpoint, bit for bit; refuses changed options");
+        ("resume", po::bool_switch(&resume), "continue from the checkpoint, bit for bit; refuses changed options")  //
+        ("stop-at-step", po::value<std::int64_t>(&stop_at_iteration)->default_value(0),
+         "checkpoint and exit with status 3 at this FIRE iteration if not converged by then (0 = never); --resume "
+         "continues bit for bit, and this option is not one the resume compares");
     app::add_common_options(desc, common);
     po::variables_map vm;
     po::positional_options_description pos;
@@ -223,12 +235,22 @@ int main(int argc, char** argv) {
     };
     const bool tty = ::isatty(2) && !common.quiet;
     protocol.progress_every = tty ? 200 : 5000;
-    JamControl control(ckpt_every, common.quiet, tty,
+    if (stop_at_iteration < 0) throw po::error("--stop-at-step must be >= 0");
+    if (resume_point && stop_at_iteration > 0 && stop_at_iteration <= resume_point->iteration)
+      throw po::error("--stop-at-step " + std::to_string(stop_at_iteration) + " is not after the checkpoint's FIRE iteration " +
+                      std::to_string(resume_point->iteration));
+    JamControl control(ckpt_every, stop_at_iteration, common.quiet, tty,
                        [&](const core::JammingCheckpoint& jc) { write_jam_checkpoint(ckpt_path, jc, run_options, wall_total()); });
     core::Observer* const observers[] = {&control};
     app::catch_stop_signals();
     core::OverdampedBackend backend;
     const core::JamResult jr = backend.jam(protocol, resume_point ? &*resume_point : nullptr, observers);
+    if (!jr.completed && control.stopped_at_step()) {
+      if (!common.quiet)
+        std::fprintf(stderr, "%s%s: stopped at FIRE iteration %lld as asked; checkpoint written to %s; continue with --resume\n",
+                     tty ? "\n" : "", app.c_str(), static_cast<long long>(jr.report.iterations), ckpt_path.c_str());
+      return app::kExitStoppedAtStep;
+    }
     if (!jr.completed) {
       const int sig = control.signal();
       if (!common.quiet)

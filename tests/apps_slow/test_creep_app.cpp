@@ -1,6 +1,6 @@
 // creepkit-creep end to end on the committed N = 64 packing (tests/data/packings): the direction of the
 // physics, the Lyapunov bound, time-step convergence, thread-count invariance, and bit-identical resume
-// after SIGKILL and after SIGTERM.
+// after SIGKILL and after SIGTERM (signals sent on observed checkpoints, never after a delay).
 #include "creepkit/io/checkpoint.hpp"
 #include "creepkit/io/result_file.hpp"
 #include "support/files.hpp"
@@ -10,14 +10,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -45,14 +43,16 @@ void expect_same_state(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(x.state.step, y.state.step);
 }
 
-// Starts a run, waits until its first checkpoint exists, then sends `sig`.
-void interrupt(std::vector<std::string> args, const fs::path& ckpt, int sig) {
-  const int status = creepkit::test::interrupt(std::move(args), ckpt, sig, std::chrono::milliseconds(20),
-                                               std::chrono::milliseconds(150));
-  ASSERT_GE(status, 0);
-  if (sig == SIGTERM) {
-    EXPECT_EQ(status, 128 + SIGTERM);
-  }
+// A duration no run reaches within a test (2e7 steps of N = 64): a signal sent after an observed checkpoint
+// always lands on a running process, however fast the machine.
+constexpr double kNeverEnds = 1e7;
+
+// The status and checkpointed step of a run interrupted by `sig` after its second checkpoint (the first is
+// written right after frame 0, the second after `--checkpoint-every` steps).
+std::uint64_t interrupt(std::vector<std::string> args, const fs::path& ckpt, int sig) {
+  const int status = creepkit::test::interrupt_after_checkpoints(std::move(args), ckpt, sig, 2);
+  EXPECT_EQ(status, 128 + sig);
+  return io::read_checkpoint(ckpt).state.step;
 }
 
 }  // namespace
@@ -120,22 +120,52 @@ TEST(CreepApp, IdenticalOnOneTwoAndFourThreads) {
   EXPECT_EQ(dataset(d / "t1.h5", "/particles/grains/position/value"), dataset(d / "t4.h5", "/particles/grains/position/value"));
 }
 
+// A run killed (SIGKILL: the last periodic checkpoint) or stopped (SIGTERM: a checkpoint at the signal)
+// and resumed to a fixed step gives the state and trajectory of an uninterrupted run stopped at the same
+// step by --stop-at-step, on another thread count and checkpoint cadence.
 TEST(CreepApp, ResumeAfterSigkillAndSigtermIsBitIdentical) {
   const fs::path d = creepkit::test::scratch_dir("creep");
-  ASSERT_EQ(run(base_args(d / "ref.h5", 1e-2 * kP, 300)), 0);
   for (int sig : {SIGKILL, SIGTERM}) {
     const fs::path out = d / ("run" + std::to_string(sig) + ".h5");
-    auto args = base_args(out, 1e-2 * kP, 300);
+    const fs::path ref = d / ("ref" + std::to_string(sig) + ".h5");
+    auto args = base_args(out, 1e-2 * kP, kNeverEnds);
     args.insert(args.end(), {"--checkpoint-every", "100steps", "--threads", "2"});
-    interrupt(args, fs::path(out.string() + ".ckpt"), sig);
-    EXPECT_EQ(io::read_int_dataset(out, "/particles/grains/position/step").size() > 0, true);
-    args.push_back("--resume");
-    ASSERT_EQ(run(args), 0) << "signal " << sig;
-    expect_same_state(d / "ref.h5.ckpt", fs::path(out.string() + ".ckpt"));
-    EXPECT_EQ(dataset(d / "ref.h5", "/particles/grains/position/value"), dataset(out, "/particles/grains/position/value"));
-    EXPECT_EQ(dataset(d / "ref.h5", "/creepkit/series/gamma/value"), dataset(out, "/creepkit/series/gamma/value"));
-    EXPECT_EQ(dataset(d / "ref.h5", "/observables/gamma/value"), dataset(out, "/observables/gamma/value"));
+    const std::uint64_t at = interrupt(args, fs::path(out.string() + ".ckpt"), sig);
+    ASSERT_GE(at, 100u) << "signal " << sig;
+    EXPECT_GT(io::read_int_dataset(out, "/particles/grains/position/step").size(), 0u);
+    const std::string stop = std::to_string(at + 250);
+    args.insert(args.end(), {"--resume", "--stop-at-step", stop});
+    ASSERT_EQ(run(args), 3) << "signal " << sig;
+    auto ref_args = base_args(ref, 1e-2 * kP, kNeverEnds);
+    ref_args.insert(ref_args.end(), {"--threads", "1", "--stop-at-step", stop});
+    ASSERT_EQ(run(ref_args), 3);
+    expect_same_state(fs::path(ref.string() + ".ckpt"), fs::path(out.string() + ".ckpt"));
+    EXPECT_EQ(io::read_checkpoint(fs::path(out.string() + ".ckpt")).state.step, at + 250);
+    EXPECT_EQ(dataset(ref, "/particles/grains/position/value"), dataset(out, "/particles/grains/position/value"));
+    EXPECT_EQ(dataset(ref, "/creepkit/series/gamma/value"), dataset(out, "/creepkit/series/gamma/value"));
+    EXPECT_EQ(dataset(ref, "/observables/gamma/value"), dataset(out, "/observables/gamma/value"));
   }
+}
+
+// --stop-at-step then --resume to the end writes the trajectory of the uninterrupted run; a stop step that
+// is not after the checkpoint is refused before anything is touched.
+TEST(CreepApp, StopAtStepThenResumeToTheEndIsBitIdentical) {
+  const fs::path d = creepkit::test::scratch_dir("creep");
+  ASSERT_EQ(run(base_args(d / "whole.h5", 1e-2 * kP, 300)), 0);
+  auto args = base_args(d / "parts.h5", 1e-2 * kP, 300);
+  auto first = args;
+  first.insert(first.end(), {"--stop-at-step", "217"});
+  ASSERT_EQ(run(first), 3);
+  EXPECT_EQ(io::read_checkpoint(d / "parts.h5.ckpt").state.step, 217u);
+  auto again = args;
+  again.insert(again.end(), {"--resume", "--stop-at-step", "217"});
+  EXPECT_EQ(run(again), 2);  // a usage error
+  args.push_back("--resume");
+  ASSERT_EQ(run(args), 0);
+  expect_same_state(d / "whole.h5.ckpt", d / "parts.h5.ckpt");
+  for (const char* name : {"/particles/grains/position/value", "/particles/grains/orientation/value",
+                           "/creepkit/series/gamma/value", "/observables/gamma/value", "/creepkit/contacts/force"})
+    EXPECT_EQ(dataset(d / "whole.h5", name), dataset(d / "parts.h5", name)) << name;
 }
 
 TEST(CreepApp, ResumeRefusesChangedOptions) {

@@ -1,14 +1,13 @@
-"""creepkit-creep SIGKILLed at random moments (30 deterministic delays) leaves trajectories whose every
-dataset h5py can read, with complete == 0 and frames in step order. Before the writer held metadata until
-its flushes, kept appended chunks unfiltered and built the file under a temporary name, about one kill in
-eight left a chunk that no longer inflated ("inflate() failed", "addr overflow"), and on a loaded machine
-most kills in the first second left a file without a readable root group.
+"""creepkit-creep SIGKILLed at random moments (30 deterministic delays after its first checkpoint) leaves
+trajectories whose every dataset h5py can read, with complete == 0 and frames in step order. The run's
+duration (1e7 t_0, 2e7 steps) cannot be reached within the test, so every kill lands on a running writer
+whatever the machine's speed; the delays count from the first checkpoint (written right after frame 0), so
+every file has at least one frame.
 
 One broken file in 30 is tolerated: a kill *during* a flush can still break a file (HDF5 without SWMR writes
 a flush's metadata in no guaranteed order, the superblock last). Measured on this N = 64 run, which
 flushes every few milliseconds: 1 kill in 150-250 (frames every 20 t_0); here frames and series come ~5x
-more rarely, so two such kills in 30 are very unlikely. The writer before these fixes broke 5 of 40 kills
-with frames every 20 t_0 (and failed this check at its third kill).
+more rarely, so two such kills in 30 are very unlikely.
 
 usage: check_killed_creep_run_stays_readable.py CREEPKIT_CREEP PACKING WORKDIR
 """
@@ -48,10 +47,14 @@ def main():
         for f in (out, out + ".ckpt"):
             if os.path.exists(f):
                 os.remove(f)
-        p = subprocess.Popen([creep, packing, "-o", out, "--sigma-ext", "1e-5", "--duration", "3000",
+        p = subprocess.Popen([creep, packing, "-o", out, "--sigma-ext", "1e-5", "--duration", "1e7",
                               "--frames-per-decade", "10", "--frames-every", "100", "--observables-every", "100",
                               "--checkpoint-every", "100steps", "--threads", "2", "-q"])
-        time.sleep(rng.uniform(0.1, 1.5))
+        while not os.path.exists(out + ".ckpt"):
+            assert p.poll() is None, "trial %d: creepkit-creep ended (rc %s) before its first checkpoint" % (trial, p.returncode)
+            time.sleep(0.001)
+        time.sleep(rng.uniform(0.0, 1.0))
+        assert p.poll() is None, "trial %d: creepkit-creep ended (rc %s) before the kill" % (trial, p.returncode)
         p.kill()
         p.wait()
         if not os.path.exists(out):
@@ -64,7 +67,7 @@ def main():
         read += frames > 0
         os.remove(out)
     assert len(broken) <= 1, "killed runs left unreadable files:\n" + "\n".join(broken)
-    assert read >= 18, "only %d of 30 killed runs had written a frame: kills came too early to test" % read
+    assert read == 30 - len(broken), "only %d of 30 killed runs had a frame after their first checkpoint" % read
     print("30 kills, %d files with frames, every dataset readable; broken: %s" % (read, broken or "none"))
 
 
