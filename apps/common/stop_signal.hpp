@@ -3,7 +3,11 @@
 // records the signal; the run's observer polls it after every step and asks for kCheckpointAndStop.
 namespace creepkit::app {
 
-/// Installs the handler for SIGINT and SIGTERM.
+/// The environment variable by which a parent (creepkit-study) names its pid to its children.
+inline constexpr const char* kParentEnv = "CREEPKIT_STOP_WITH_PARENT";
+
+/// Installs the handler for SIGINT and SIGTERM; where kParentEnv names this process's parent, also asks
+/// for SIGTERM when that parent dies (prctl PR_SET_PDEATHSIG), so a killed study leaves no orphan writing.
 void catch_stop_signals();
 
 /// The last SIGINT/SIGTERM received, or 0.

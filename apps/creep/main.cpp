@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
     int per_decade = 20;
     bool resume = false;
     std::uint64_t stop_at_step = 0;
+    bool no_fsync = false;
     const std::string integrator_help = "time integrator: " + integrator_list() + " (heun is the reference, physics.md 5.2)";
     po::options_description desc("Options (all times in simulation units t_0 = D_g/(Y d_p) in Mode B; stresses in Y)");
     desc.add_options()                                                                                      //
@@ -136,6 +137,9 @@ int main(int argc, char** argv) {
          "checkpoint interval: wall time (10min, 90s) or steps (5000steps); also on SIGINT/SIGTERM")  //
         ("checkpoint", po::value<std::string>(&ckpt_path), "checkpoint file (default OUTPUT.ckpt)")  //
         ("resume", po::bool_switch(&resume), "continue from the checkpoint; refuses changed options")  //
+        ("no-fsync", po::bool_switch(&no_fsync),
+         "commit frames without fsync: a killed run still leaves its last frame, a power cut or OS crash may "
+         "not (faster when frames come every few steps)")  //
         ("stop-at-step", po::value<std::uint64_t>(&stop_at_step)->default_value(0),
          "checkpoint and exit with status 3 once this step is reached (0 = run to the end); --resume continues "
          "bit for bit, and this option is not one the resume compares")  //
@@ -207,6 +211,7 @@ int main(int argc, char** argv) {
     tc.parameters["creep"]["pressure"] = cp.pressure;
     tc.parameters["creep"]["t_0"] = cp.mode == core::DissipationMode::kB ? "D_g/(Y d_p)" : "D_g/(Y d_p^3)";
     tc.writer.command_line = app::command_line(argc, argv);
+    tc.writer.fsync = !no_fsync;
     core::CreepStart start;
     start.packing = packing.state;
     start.model = packing.model;

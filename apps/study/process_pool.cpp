@@ -1,5 +1,7 @@
 #include "process_pool.hpp"
 
+#include "stop_signal.hpp"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/resource.h>
@@ -10,6 +12,7 @@
 #include <chrono>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
 extern char** environ;
 
@@ -34,8 +37,17 @@ pid_t ProcessPool::spawn(const std::vector<std::string>& argv, const std::filesy
   std::vector<char*> args;
   for (auto& a : copy) args.push_back(a.data());
   args.push_back(nullptr);
+  // The children's environment: ours, plus our pid under app::kParentEnv (they stop when we die).
+  std::vector<std::string> env_copy;
+  for (char** e = environ; *e != nullptr; ++e)
+    if (std::strncmp(*e, app::kParentEnv, std::strlen(app::kParentEnv)) != 0 || (*e)[std::strlen(app::kParentEnv)] != '=')
+      env_copy.emplace_back(*e);
+  env_copy.push_back(std::string(app::kParentEnv) + "=" + std::to_string(::getpid()));
+  std::vector<char*> envp;
+  for (auto& e : env_copy) envp.push_back(e.data());
+  envp.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), environ);
+  const int rc = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), envp.data());
   posix_spawn_file_actions_destroy(&fa);
   if (rc != 0)
     throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc) + " (log " + log.string() + ")");

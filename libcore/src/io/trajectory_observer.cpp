@@ -44,14 +44,14 @@ H5mdLayout creep_trajectory_layout(std::int64_t n_grains) {
   return layout;
 }
 
-TrajectoryObserver::TrajectoryObserver(Config config, std::optional<H5mdWriter> writer)
+TrajectoryObserver::TrajectoryObserver(Config config, std::optional<DurableTrajectoryWriter> writer)
     : config_(std::move(config)), writer_(std::move(writer)) {}
 
 std::unique_ptr<TrajectoryObserver> TrajectoryObserver::create(const Config& config) {
   return std::make_unique<TrajectoryObserver>(config);
 }
 
-H5mdWriter& TrajectoryObserver::writer() {
+DurableTrajectoryWriter& TrajectoryObserver::writer() {
   if (!writer_) throw std::logic_error(config_.trajectory.string() + ": trajectory observer used before on_start");
   return *writer_;
 }
@@ -63,18 +63,18 @@ void TrajectoryObserver::on_start(const core::RunInfo& info) {
                                   " grains, the run " + std::to_string(info.n_grains));
     return;  // resumed
   }
-  writer_.emplace(H5mdWriter::create(config_.trajectory, creep_trajectory_layout(info.n_grains), config_.parameters, config_.writer));
+  writer_.emplace(DurableTrajectoryWriter::create(config_.trajectory, creep_trajectory_layout(info.n_grains), config_.parameters, config_.writer));
 }
 
 std::unique_ptr<TrajectoryObserver> TrajectoryObserver::resume(const Config& config, core::ResumePoint& point) {
   const Checkpoint ck = read_checkpoint(config.checkpoint);
   require_same_options(ck, config.run_options, config.checkpoint);
-  H5mdWriter w = H5mdWriter::open_append(config.trajectory, config.writer);
+  DurableTrajectoryWriter w = DurableTrajectoryWriter::open_append(config.trajectory, config.writer);
   if (w.n_frames() < ck.n_frames)
     throw std::runtime_error(config.trajectory.string() + ": has " + std::to_string(w.n_frames()) +
                              " frames, the checkpoint needs " + std::to_string(ck.n_frames));
   w.truncate_to_frames(ck.n_frames);
-  auto obs = std::make_unique<TrajectoryObserver>(config, std::optional<H5mdWriter>(std::move(w)));
+  auto obs = std::make_unique<TrajectoryObserver>(config, std::optional<DurableTrajectoryWriter>(std::move(w)));
   if (ck.extra.contains("last_frame_step")) obs->last_frame_step_ = ck.extra["last_frame_step"].get<std::int64_t>();
   if (ck.extra.contains("pending_series"))
     for (const auto& e : ck.extra.at("pending_series")) {

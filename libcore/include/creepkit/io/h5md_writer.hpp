@@ -64,6 +64,8 @@ struct H5mdWriterOptions {
   bool crash_safe = true;           ///< datasets appended row by row stay unfiltered, so a writer killed at any
                                     ///< moment leaves a readable file (docs/file-format.md); false only for
                                     ///< files written whole under a temporary name (packings)
+  bool fsync = true;                ///< DurableTrajectoryWriter only: fsync each commit, so a power cut or an OS
+                                    ///< crash also leaves the last commit (a killed process does without it)
 };
 
 class H5mdWriter {

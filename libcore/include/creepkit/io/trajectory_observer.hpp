@@ -1,7 +1,8 @@
 #pragma once
 // creepkit::io::TrajectoryObserver — the core::Observer (dynamics/backend.hpp) that writes a creep run:
 //   * frames → the creepkit H5MD trajectory (h5md_writer.hpp) with contacts and the per-frame observables
-//     of core::creep_frame_observables(), flushed per frame;
+//     of core::creep_frame_observables(), committed per frame by a DurableTrajectoryWriter
+//     (durable_trajectory_writer.hpp), so no kill can leave a broken trajectory;
 //   * dense MacroSamples → /creepkit/macro (h) and /creepkit/series/<name> for sigma_int [Y],
 //     pressure_internal [Y], energy and enthalpy_applied [Y d_p³], gamma, eps_v, eps_xx, eps_transverse, z;
 //   * checkpoints → io::Checkpoint (checkpoint.hpp): the exact state, the frame and series counters, the
@@ -11,7 +12,7 @@
 // and both values, trims the trajectory back to the checkpoint and hands back the core::ResumePoint.
 // A run stopped on request (RunSummary::completed = false) leaves the file open-ended (complete = 0).
 #include "creepkit/core/dynamics/backend.hpp"
-#include "creepkit/io/h5md_writer.hpp"
+#include "creepkit/io/durable_trajectory_writer.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -62,15 +63,15 @@ class TrajectoryObserver final : public core::Observer {
     std::vector<double> value;  ///< 1 (scalar) or 9 (3×3, row-major)
   };
 
-  explicit TrajectoryObserver(Config config, std::optional<H5mdWriter> writer = std::nullopt);
+  explicit TrajectoryObserver(Config config, std::optional<DurableTrajectoryWriter> writer = std::nullopt);
 
  private:
   void append_entry(const SeriesEntry& e);
 
   Config config_;
-  H5mdWriter& writer();
+  DurableTrajectoryWriter& writer();
 
-  std::optional<H5mdWriter> writer_;
+  std::optional<DurableTrajectoryWriter> writer_;
   std::vector<SeriesEntry> pending_;   // series entries since the last frame
   std::int64_t last_frame_step_ = -1;  // entries at this step are kept by truncate_to_frames
 };
