@@ -125,15 +125,15 @@ foreach(_check IN ITEMS mdanalysis_reads_creepkit_h5md sigkilled_writer_leaves_r
   set_tests_properties(io_python_${_check} PROPERTIES LABELS python TIMEOUT 120
                        ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
 endforeach()
-if(TARGET creepkit-creep)
-  add_test(NAME io_python_killed_creep_run_stays_readable
-           COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/check_killed_creep_run_stays_readable.py
-                   $<TARGET_FILE:creepkit-creep> ${CMAKE_CURRENT_SOURCE_DIR}/data/packings/oct_n64_p1e-3_s3.h5
-                   ${CMAKE_CURRENT_BINARY_DIR}/io_python_killed)
-  # COST: ctest starts the most costly tests first. A fresh clone has no timing history, so without it
-  # the longest tests (this one 20 s, python_plots 40 s) start last and run alone at the end.
-  set_tests_properties(io_python_killed_creep_run_stays_readable PROPERTIES LABELS python TIMEOUT 300 COST 20
-                       ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
+if(TARGET creepkit-creep AND TARGET creepkit-jam AND TARGET creepkit-study)
+  # scripts/kill-soak.py: 30 creep, 5 jam and 2 study kills, each checked bit for bit against an
+  # uninterrupted run. No HDF5_USE_FILE_LOCKING here: a killed writer's locks die with it.
+  add_test(NAME kill_soak
+           COMMAND /usr/bin/python3 -W ignore ${PROJECT_SOURCE_DIR}/scripts/kill-soak.py ${CMAKE_BINARY_DIR}/bin
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/packings/oct_n64_p1e-3_s3.h5 ${CMAKE_CURRENT_BINARY_DIR}/kill_soak
+                   --creep-kills 30 --jam-kills 5 --study-kills 2 --resume-every 5 --no-fsync)
+  # COST: ctest starts the most costly tests first (a fresh clone has no timing history).
+  set_tests_properties(kill_soak PROPERTIES LABELS python TIMEOUT 600 COST 60)
 endif()
 # --- end io python checks ---
 

@@ -3,6 +3,7 @@
 #include "creepkit/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <stdio.h>
 #include <unistd.h>
 
@@ -49,6 +50,16 @@ void swap_names(const std::filesystem::path& path, const std::filesystem::path& 
   if (had && std::rename(old.c_str(), twin.c_str()) != 0) fail_errno(twin, "cannot rename " + old.string() + " onto it");
 }
 
+// Refuses a trajectory that another process is writing: the HDF5 library holds an exclusive flock on
+// every file it has open for writing (both twins, once the first frame is committed).
+void refuse_if_written(const std::filesystem::path& p) {
+  const int fd = ::open(p.c_str(), O_RDONLY);
+  if (fd < 0) return;
+  const bool busy = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);
+  if (busy) throw std::runtime_error(p.string() + ": open for writing by another process (is the run still going?)");
+}
+
 }  // namespace
 
 std::filesystem::path twin_path(const std::filesystem::path& path) { return std::filesystem::path(path.string() + ".twin"); }
@@ -93,6 +104,8 @@ DurableTrajectoryWriter DurableTrajectoryWriter::create(const std::filesystem::p
 DurableTrajectoryWriter DurableTrajectoryWriter::open_append(const std::filesystem::path& path, const H5mdWriterOptions& options) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": no such file");
   const std::filesystem::path twin = twin_path(path);
+  refuse_if_written(path);
+  refuse_if_written(twin);
   std::error_code ec;
   std::filesystem::remove(old_path(path), ec);
   std::filesystem::remove(twin, ec);

@@ -44,8 +44,9 @@ class DurableTrajectoryWriter {
                                         const nlohmann::json& parameters = nlohmann::json::object(),
                                         const H5mdWriterOptions& options = {});
 
-  /// Reopens the published trajectory at `path` to append (for --resume): discards a stale twin, copies
-  /// `path` to a new twin (once, O(file size)) and opens it as in H5mdWriter::open_append.
+  /// Reopens the published trajectory at `path` to append (for --resume): refuses (std::runtime_error) a
+  /// trajectory another process has open for writing, discards a stale twin, copies `path` to a new twin
+  /// (once, O(file size)) and opens it as in H5mdWriter::open_append.
   static DurableTrajectoryWriter open_append(const std::filesystem::path& path, const H5mdWriterOptions& options = {});
 
   /// The moved-from writer is left closed (its destructor does nothing).
