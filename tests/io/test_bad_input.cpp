@@ -150,6 +150,17 @@ TEST(BadInput, MinimumImageUnwrapCountsBoundaryCrossings) {
   const auto u = r->read_frame(1).unwrapped_position();
   EXPECT_NEAR(u[0].x(), 10.2, 1e-12);
   EXPECT_NEAR(u[2].z(), -0.2, 1e-12);
+  EXPECT_TRUE(r->unwrapped_by_minimum_image());
+  ASSERT_FALSE(r->warnings().empty());
+  EXPECT_THAT(r->warnings().back(), HasSubstr("unwrapped between consecutive frames by the minimum image (4 boundary crossings)"));
+}
+
+TEST(BadInput, HugeCoordinateWithoutImageCountersNamesLineAndGrain) {
+  std::vector<std::string> moved = kAtoms;
+  moved[1] = "2 1 1e300 5 6";  // finite, but far beyond any image counter
+  const std::string m = error_of(write_text("huge.dump", dump_frame(0, 3, kBox, kAtoms) + dump_frame(5, 3, kBox, moved)));
+  EXPECT_THAT(m, HasSubstr("line 23: frame 1, grain id 2 moved"));
+  EXPECT_THAT(m, HasSubstr("lattice vectors"));
 }
 
 TEST(BadInput, DumpWithoutPositionColumnsOrWithGarbageIsRejected) {

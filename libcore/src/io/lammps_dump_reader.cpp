@@ -1,5 +1,8 @@
 // LAMMPS `dump custom` text reader (build-notes §5): indexed once by byte offset, frames parsed on demand.
+#include "image_journal.hpp"
 #include "reader_factories.hpp"
+
+#include "creepkit/core/unwrap.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -8,7 +11,6 @@
 #include <limits>
 #include <map>
 #include <numeric>
-#include <sstream>
 #include <stdexcept>
 
 namespace creepkit::io::detail {
@@ -78,12 +80,6 @@ struct Parsed {
   int max_digits = 0;
 };
 
-struct ImageJump {
-  std::int64_t frame;
-  std::size_t grain;
-  Eigen::Vector3i delta;
-};
-
 class LammpsDumpReader final : public TrajectoryReader {
  public:
   LammpsDumpReader(const std::filesystem::path& path, const ReaderOptions& opt) : path_(path), file_(path.string()), opt_(opt) {
@@ -101,6 +97,7 @@ class LammpsDumpReader final : public TrajectoryReader {
   std::optional<nlohmann::json> parameters() const override { return std::nullopt; }
   const std::vector<std::string>& warnings() const override { return warnings_; }
   const std::filesystem::path& path() const override { return path_; }
+  bool unwrapped_by_minimum_image() const override { return unwrap_ && frames_.size() > 1; }
 
   core::Frame read_frame(std::int64_t k) override {
     if (k < 0 || k >= n_frames())
@@ -117,11 +114,7 @@ class LammpsDumpReader final : public TrajectoryReader {
     if (!p.img.empty()) {
       fr.image = std::move(p.img);
     } else if (unwrap_) {
-      fr.image.assign(static_cast<std::size_t>(n_), Eigen::Vector3i::Zero());
-      for (const ImageJump& j : jumps_) {
-        if (j.frame > k) break;
-        fr.image[j.grain] += j.delta;
-      }
+      fr.image = journal_.images_at(k, static_cast<std::size_t>(n_));
     }
     return fr;
   }
@@ -153,7 +146,7 @@ class LammpsDumpReader final : public TrajectoryReader {
   int c_q_[4] = {-1, -1, -1, -1};
   PosMode mode_ = PosMode::kWrapped;
   bool unwrap_ = false;
-  std::vector<ImageJump> jumps_;
+  ImageJournal journal_;
 };
 
 void LammpsDumpReader::setup_columns(const std::vector<std::string_view>& cols, std::int64_t line) {
@@ -366,6 +359,10 @@ void LammpsDumpReader::index() {
                         " significant digits (< 8): creep displacements may be lost; write the dump with "
                         "dump_modify format float %.15g");
   if (unwrap_) compute_unwrap();
+  if (unwrapped_by_minimum_image()) {
+    warnings_.push_back(file_ + ": no image counters (ix iy iz): wrapped positions unwrapped between consecutive "
+                        "frames by the minimum image (" + std::to_string(journal_.changes()) + " boundary crossings)");
+  }
 }
 
 Parsed LammpsDumpReader::parse(std::size_t k) {
@@ -464,9 +461,12 @@ Parsed LammpsDumpReader::parse(std::size_t k) {
   return p;
 }
 
+// Image counters of every frame by core::unwrap_images() between consecutive frames, computed once at
+// open: each frame is parsed once more, and only the boundary crossings are kept (ImageJournal).
 void LammpsDumpReader::compute_unwrap() {
   const auto n = static_cast<std::size_t>(n_);
   std::vector<Eigen::Vector3d> s_prev;
+  std::vector<Eigen::Vector3i> image_prev(n, Eigen::Vector3i::Zero());
   std::vector<std::int64_t> id_prev;
   for (std::size_t k = 0; k < frames_.size(); ++k) {
     Parsed p = parse(k);
@@ -475,21 +475,15 @@ void LammpsDumpReader::compute_unwrap() {
     for (std::size_t i = 0; i < n; ++i) s[i] = cell.to_lattice(p.pos[i]);
     if (k > 0) {
       if (p.id != id_prev) fail(frames_[k].atoms_line, "the grain ids differ from the previous frame's: cannot unwrap");
-      const double limit = cell.min_width() / 4;
-      for (std::size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3d ds = s[i] - s_prev[i];
-        const Eigen::Vector3d shift = core::Cell::image_shift(ds);
-        const Eigen::Vector3d d = cell.min_image(ds);
-        if (d.norm() > limit) {
-          std::ostringstream msg;
-          msg.precision(6);
-          msg << "grain id " << p.id[i] << " moved " << d.norm() << " (minimum image) since the previous frame, more than "
-              << "w_min/4 = " << limit << ": cannot unwrap without image counters (dump ix iy iz, or xu yu zu)";
-          fail(frames_[k].atoms_line + static_cast<std::int64_t>(p.row[i]), msg.str());
-        }
-        const Eigen::Vector3i jump = (-shift).cast<int>();
-        if (jump != Eigen::Vector3i::Zero()) jumps_.push_back({static_cast<std::int64_t>(k), i, jump});
+      core::UnwrapResult u = core::unwrap_images(s_prev, image_prev, s, cell);
+      if (u.failure) {
+        const std::size_t i = u.failure->grain;
+        fail(frames_[k].atoms_line + static_cast<std::int64_t>(p.row[i]),
+             "frame " + std::to_string(k) + ", grain id " + std::to_string(p.id[i]) + " " + u.failure->problem +
+                 ": cannot unwrap without image counters (dump ix iy iz, or xu yu zu)");
       }
+      journal_.record(static_cast<std::int64_t>(k), image_prev, u.image);
+      image_prev = std::move(u.image);
     }
     s_prev = std::move(s);
     id_prev = std::move(p.id);

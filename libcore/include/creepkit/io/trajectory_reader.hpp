@@ -7,7 +7,9 @@
 //   * LAMMPS text dumps (`dump custom`), orthogonal or triclinic; positions relative to the box origin
 //     (xlo, ylo, zlo), so lattice coordinates s = h⁻¹ r are LAMMPS's xs ys zs.
 // Memory is O(N) per frame: read_frame(k) reads only frame k (LAMMPS dumps are indexed once by byte
-// offset at open). Frames come with grains sorted by ascending id.
+// offset at open). Frames come with grains sorted by ascending id. Positions stored without image
+// counters get them from consecutive stored frames (unwrapped_by_minimum_image()), so that every frame,
+// read in any order, has consistent unwrapped coordinates.
 //
 // Units: whatever the file holds, times ReaderOptions::length_scale for lengths; time from the file
 // (H5MD position/time, LAMMPS ITEM: TIME) or, when ReaderOptions::time_per_step is set, step × it.
@@ -61,6 +63,11 @@ class TrajectoryReader {
   virtual std::optional<bool> complete() const { return std::nullopt; }
   /// True if frames carry contacts (creepkit files written with contacts).
   virtual bool has_contacts() const { return false; }
+  /// True if the file stores no image counters for its positions and read_frame() derives them by
+  /// unwrapping consecutive stored frames (core::unwrap_images: minimum image in lattice coordinates,
+  /// counters 0 in frame 0; a displacement above w_min/4 between two frames is an error naming the frame
+  /// and the grain). False for files with image counters, unwrapped LAMMPS columns, or a single frame.
+  virtual bool unwrapped_by_minimum_image() const { return false; }
   /// Precision and unit caveats found while opening (e.g. float32 positions, < 8 significant digits).
   virtual const std::vector<std::string>& warnings() const = 0;
   virtual const std::filesystem::path& path() const = 0;
