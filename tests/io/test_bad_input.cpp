@@ -209,7 +209,8 @@ std::filesystem::path write_h5md(const std::string& name, const Spec& s) {
     H5Sclose(sp);
   };
   std::vector<double> pos(2 * 3 * static_cast<std::size_t>(s.pos_cols));
-  for (std::size_t k = 0; k < pos.size(); ++k) pos[k] = 0.5 + 0.1 * static_cast<double>(k);
+  // No image dataset: each particle moves by 0.27 per axis between the frames, below w_min/4 ≈ 1.23.
+  for (std::size_t k = 0; k < pos.size(); ++k) pos[k] = 0.5 + 0.03 * static_cast<double>(k);
   if (s.nan) pos[10] = std::nan("");  // [2][3][3]: frame 1, particle 0, y
   if (s.position) {
     if (s.int_dtype) {
@@ -240,7 +241,7 @@ TEST(BadH5md, GoodMinimalFileReads) {
   EXPECT_EQ(error_of(p), "");
   auto r = ck::io::open_trajectory(p);
   EXPECT_EQ(r->read_frame(1).id, (std::vector<std::int64_t>{4, 5, 6}));
-  EXPECT_EQ(r->read_frame(1).position[1].x(), 0.5 + 0.1 * 12);
+  EXPECT_EQ(r->read_frame(1).position[1].x(), 0.5 + 0.03 * 12);
 }
 
 TEST(BadH5md, MissingDatasetIsNamed) {

@@ -34,7 +34,8 @@ TEST(ForeignH5md, MdanalysisFileReadsToKnownBoxesAndPositions) {
       }
     EXPECT_EQ(fr.id, (std::vector<std::int64_t>{1, 2, 3, 4}));  // no id dataset: 1..N
     EXPECT_FALSE(fr.has_orientation());
-    EXPECT_FALSE(fr.has_image());
+    ASSERT_TRUE(fr.has_image()) << "no image dataset: counters from consecutive frames";
+    for (const auto& n : fr.image) EXPECT_EQ(n, Eigen::Vector3i::Zero()) << "nothing crosses the boundary";
     EXPECT_FALSE(fr.contacts.has_value());
     for (int p = 0; p < 4; ++p) {
       EXPECT_FLOAT_EQ(static_cast<float>(fr.position[p].x()), static_cast<float>(p + 0.1 * f));
@@ -43,13 +44,16 @@ TEST(ForeignH5md, MdanalysisFileReadsToKnownBoxesAndPositions) {
       EXPECT_EQ(fr.position[p].z(), f32(fr.position[p].z()));
     }
   }
-  bool float32 = false, unit = false;
+  bool float32 = false, unit = false, unwrapped = false;
   for (const auto& w : r->warnings()) {
     float32 = float32 || w.find("float32") != std::string::npos;
     unit = unit || w.find("unit 'nm'") != std::string::npos;
+    unwrapped = unwrapped || w.find("positions unwrapped between consecutive stored frames") != std::string::npos;
   }
   EXPECT_TRUE(float32);
   EXPECT_TRUE(unit);
+  EXPECT_TRUE(unwrapped);
+  EXPECT_TRUE(r->unwrapped_by_minimum_image());
 }
 
 TEST(ForeignH5md, LengthScaleConvertsNanometresToReducedUnits) {

@@ -1,8 +1,18 @@
 // H5MD 1.1 reader: creepkit trajectories and foreign files with one particles group.
+//
+// A file without an `image` dataset gets its image counters from consecutive stored frames
+// (core::unwrap_images). They are computed lazily, in frame order, from the last frame unwrapped: reading
+// frames 0, 1, 2, … reads each frame once; reading frame k first unwraps the frames before it (read once
+// each); a frame before the last one unwrapped replays the recorded boundary crossings (ImageJournal).
+// Memory: O(N) for the last unwrapped frame (lattice coordinates, counters, ids) plus one entry per
+// boundary crossing.
 #include "h5_detail.hpp"
 #include "h5_json.hpp"
+#include "image_journal.hpp"
 #include "reader_factories.hpp"
 #include "trajectory_layout.hpp"
+
+#include "creepkit/core/unwrap.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -60,6 +70,7 @@ class H5mdReader final : public TrajectoryReader {
   bool has_contacts() const override { return c_offset_.valid(); }
   const std::vector<std::string>& warnings() const override { return warnings_; }
   const std::filesystem::path& path() const override { return path_; }
+  bool unwrapped_by_minimum_image() const override { return unwrap_; }
 
   core::Frame read_frame(std::int64_t k) override;
 
@@ -92,6 +103,12 @@ class H5mdReader final : public TrajectoryReader {
     if (!read_rows(d, type, buf, static_cast<hsize_t>(k), 1)) fail(p, "cannot read frame " + std::to_string(k));
   }
   void open();
+  /// Frame k as stored (image counters only from an image dataset).
+  core::Frame read_stored(std::int64_t k);
+  /// Image counters of frame k (as read by read_stored) of a file without an image dataset.
+  std::vector<Eigen::Vector3i> unwrapped_images(std::int64_t k, const core::Frame& stored);
+  /// Unwraps the frame after the last one unwrapped.
+  void unwrap_next(const core::Frame& stored);
 
   std::filesystem::path path_;
   std::string file_;
@@ -112,6 +129,13 @@ class H5mdReader final : public TrajectoryReader {
   std::optional<bool> complete_;
   std::vector<std::string> warnings_;
   std::vector<double> buf_;  // per-frame read buffer, reused across frames
+  // Unwrapping of a file without an image dataset (see the file comment).
+  bool unwrap_ = false;
+  std::int64_t unwrapped_ = -1;            // last frame unwrapped
+  std::vector<Eigen::Vector3d> last_s_;    // its lattice coordinates
+  std::vector<Eigen::Vector3i> last_image_;
+  std::vector<std::int64_t> last_id_;
+  ImageJournal journal_;
 };
 
 void H5mdReader::open() {
@@ -273,11 +297,53 @@ void H5mdReader::open() {
     H5Id p = open_group(f, kParameters, file_);
     parameters_ = read_json_group(p.get(), file_, kParameters);
   }
+  unwrap_ = !image_.valid() && static_image_.empty() && frames_ > 1;
+  if (unwrap_)
+    warnings_.push_back(file_ + ": no " + im + " dataset: positions unwrapped between consecutive stored frames by "
+                        "the minimum image in lattice coordinates (displacements up to w_min/4 per frame)");
 }
 
 core::Frame H5mdReader::read_frame(std::int64_t k) {
   if (k < 0 || k >= frames_)
     throw std::out_of_range(file_ + ": frame " + std::to_string(k) + " outside [0, " + std::to_string(frames_) + ")");
+  core::Frame fr = read_stored(k);
+  if (unwrap_) fr.image = unwrapped_images(k, fr);
+  return fr;
+}
+
+std::vector<Eigen::Vector3i> H5mdReader::unwrapped_images(std::int64_t k, const core::Frame& stored) {
+  if (k < unwrapped_) return journal_.images_at(k, static_cast<std::size_t>(n_));
+  while (unwrapped_ < k - 1) unwrap_next(read_stored(unwrapped_ + 1));
+  if (unwrapped_ < k) unwrap_next(stored);
+  return last_image_;
+}
+
+void H5mdReader::unwrap_next(const core::Frame& stored) {
+  const std::int64_t k = unwrapped_ + 1;
+  const auto n = static_cast<std::size_t>(n_);
+  std::vector<Eigen::Vector3d> s(n);
+  for (std::size_t i = 0; i < n; ++i) s[i] = stored.cell.to_lattice(stored.position[i]);
+  std::vector<Eigen::Vector3i> image(n, Eigen::Vector3i::Zero());
+  if (k > 0) {
+    const std::string pv = g_ + "/position/value";
+    if (stored.id != last_id_)
+      fail(pv, "frame " + std::to_string(k) + ": the grain ids differ from frame " + std::to_string(k - 1) +
+                   "'s: cannot unwrap positions without an image dataset");
+    core::UnwrapResult u = core::unwrap_images(last_s_, last_image_, s, stored.cell);
+    if (u.failure)
+      fail(pv, "frame " + std::to_string(k) + ", grain id " + std::to_string(stored.id[u.failure->grain]) + " " +
+                   u.failure->problem + ": cannot unwrap without an image dataset (store " + g_ +
+                   "/image, or frames closer in time)");
+    journal_.record(k, last_image_, u.image);
+    image = std::move(u.image);
+  }
+  last_s_ = std::move(s);
+  last_image_ = std::move(image);
+  last_id_ = stored.id;
+  unwrapped_ = k;
+}
+
+core::Frame H5mdReader::read_stored(std::int64_t k) {
   const auto n = static_cast<std::size_t>(n_);
   const bool creepkit = frame_h_.valid();
   const double ls = opt_.length_scale;
