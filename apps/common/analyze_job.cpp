@@ -417,6 +417,7 @@ AnalyzeSummary run_analyze(const AnalyzeOptions& o) {
                          {"pdf_bins", o.pdf_bins},
                          {"length_scale", o.reader.length_scale},
                          {"time_per_step", o.reader.time_per_step},
+                         {"unwrapped_by_minimum_image", reader->unwrapped_by_minimum_image()},
                          {"warnings", summary.warnings}};
   out.write_json("/parameters/analysis", prov);
   if (const auto p = reader->parameters()) out.write_json("/parameters/trajectory", *p);
