@@ -150,6 +150,17 @@ TEST(BadInput, MinimumImageUnwrapCountsBoundaryCrossings) {
   const auto u = r->read_frame(1).unwrapped_position();
   EXPECT_NEAR(u[0].x(), 10.2, 1e-12);
   EXPECT_NEAR(u[2].z(), -0.2, 1e-12);
+  EXPECT_TRUE(r->unwrapped_by_minimum_image());
+  ASSERT_FALSE(r->warnings().empty());
+  EXPECT_THAT(r->warnings().back(), HasSubstr("unwrapped between consecutive frames by the minimum image (4 boundary crossings)"));
+}
+
+TEST(BadInput, HugeCoordinateWithoutImageCountersNamesLineAndGrain) {
+  std::vector<std::string> moved = kAtoms;
+  moved[1] = "2 1 1e300 5 6";  // finite, but far beyond any image counter
+  const std::string m = error_of(write_text("huge.dump", dump_frame(0, 3, kBox, kAtoms) + dump_frame(5, 3, kBox, moved)));
+  EXPECT_THAT(m, HasSubstr("line 23: frame 1, grain id 2 moved"));
+  EXPECT_THAT(m, HasSubstr("lattice vectors"));
 }
 
 TEST(BadInput, DumpWithoutPositionColumnsOrWithGarbageIsRejected) {
@@ -198,7 +209,8 @@ std::filesystem::path write_h5md(const std::string& name, const Spec& s) {
     H5Sclose(sp);
   };
   std::vector<double> pos(2 * 3 * static_cast<std::size_t>(s.pos_cols));
-  for (std::size_t k = 0; k < pos.size(); ++k) pos[k] = 0.5 + 0.1 * static_cast<double>(k);
+  // No image dataset: each particle moves by 0.27 per axis between the frames, below w_min/4 ≈ 1.23.
+  for (std::size_t k = 0; k < pos.size(); ++k) pos[k] = 0.5 + 0.03 * static_cast<double>(k);
   if (s.nan) pos[10] = std::nan("");  // [2][3][3]: frame 1, particle 0, y
   if (s.position) {
     if (s.int_dtype) {
@@ -229,7 +241,7 @@ TEST(BadH5md, GoodMinimalFileReads) {
   EXPECT_EQ(error_of(p), "");
   auto r = ck::io::open_trajectory(p);
   EXPECT_EQ(r->read_frame(1).id, (std::vector<std::int64_t>{4, 5, 6}));
-  EXPECT_EQ(r->read_frame(1).position[1].x(), 0.5 + 0.1 * 12);
+  EXPECT_EQ(r->read_frame(1).position[1].x(), 0.5 + 0.03 * 12);
 }
 
 TEST(BadH5md, MissingDatasetIsNamed) {
