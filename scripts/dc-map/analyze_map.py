@@ -79,7 +79,12 @@ def analyse(bin_dir, d, tau1, t_end):
 
 
 def series(f, name):
-    return f["creepkit/series/%s/time" % name][()], f["creepkit/series/%s/value" % name][()]
+    """The dense series `name` merged with the frames' observable of the same name (the log-spaced frames
+    resolve the times before the first dense entry), sorted by time, each time once."""
+    t = np.concatenate([f["creepkit/series/%s/time" % name][()], f["creepkit/frames/time"][()]])
+    v = np.concatenate([f["creepkit/series/%s/value" % name][()], f["observables/%s/value" % name][()]])
+    t, first = np.unique(t, return_index=True)
+    return t, v[first]
 
 
 def contact_changes(f):
@@ -140,8 +145,8 @@ def row_of(run_spec, d, tau1):
 
 def dt_check(d, d2):
     with h5py.File(os.path.join(d, "traj.h5"), "r") as a, h5py.File(os.path.join(d2, "traj.h5"), "r") as b:
-        ta, ga = series(a, "gamma")
-        tb, gb = series(b, "gamma")
+        ta, ga = a["creepkit/series/gamma/time"][()], a["creepkit/series/gamma/value"][()]
+        tb, gb = b["creepkit/series/gamma/time"][()], b["creepkit/series/gamma/value"][()]
     m = min(len(ta), len(tb))
     if m == 0 or not np.allclose(ta[:m], tb[:m], rtol=1e-9, atol=0):
         return float("nan")
