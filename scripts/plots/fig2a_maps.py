@@ -1,8 +1,11 @@
 #!/usr/bin/python3
-"""Fig. 2a: maps of the local axial strain eps_xx,i (tension-positive: < 0 = locally shortened along x) for
-the three intervals [t_a, t_b], drawn in the xy plane for the grains whose centres at t_a lie in a slab of
-thickness d_p normal to z. Diverging colour map symmetric about 0, one colour bar shared by the panels;
-grey = invalid local fit."""
+"""Fig. 2a: maps of the deviations of the local axial strain from its mean, eps_xx,i - <eps_xx> (the
+paper's "deviations in the compressive strain": regions of both signs; --raw draws eps_xx,i itself;
+tension-positive, < 0 = locally shortened along x more than on average) for the three intervals
+[t_a, t_b], drawn in the xy plane for the grains whose centres at t_a lie in a slab of thickness d_p
+normal to z. <eps_xx> is the mean over every valid grain of the packing (not only the slab's) for that
+interval. Diverging colour map symmetric about 0, one colour bar shared by the panels; grey = invalid
+local fit."""
 import os
 import sys
 
@@ -51,8 +54,9 @@ def main(argv=None):
     p.add_argument("--z0", type=float, help="slab centre z [d_p] (default: the middle of the cell)")
     p.add_argument("--thickness", type=float, default=1.0, help="slab thickness [d_p] (default 1)")
     p.add_argument("--vmax", type=float,
-                   help="colour range [-vmax, vmax] (default: the 99th percentile of |eps_xx,i| shown)")
+                   help="colour range [-vmax, vmax] (default: the 99th percentile of the |values| shown)")
     p.add_argument("--grain-diameter", type=float, default=1.0, help="marker diameter [d_p] (default 1)")
+    p.add_argument("--raw", action="store_true", help="draw eps_xx,i itself, not its deviation from <eps_xx>")
     a = p.parse_args(argv)
     from matplotlib.collections import EllipseCollection
     from matplotlib.colors import Normalize
@@ -77,7 +81,8 @@ def main(argv=None):
         sel, xy = slab_grains(ids_t, r, h, ids_an, z0, a.thickness)
         if sel is None:
             raise cp.PlotError(f"{a.trajectory}: grain ids at frame {frame_a[k]} differ from {an.path} /grains/id")
-        panels.append((k, sel, xy, eps[k, sel], h, z0))
+        shift = 0.0 if a.raw else float(np.nanmean(eps[k]))  # invalid fits are NaN
+        panels.append((k, sel, xy, eps[k, sel] - shift, h, z0))
     shown = np.concatenate([pe[3] for pe in panels])
     shown = shown[np.isfinite(shown)]
     vmax = a.vmax if a.vmax else (float(np.percentile(np.abs(shown), 99)) if shown.size else 1.0)
@@ -113,7 +118,8 @@ def main(argv=None):
     sup = z0txt if ri.sigma_ext is None else cp.sigma_label(ri.sigma_ext) + ", " + z0txt
     fig.suptitle(sup, fontsize=9)
     cb = fig.colorbar(coll, ax=list(axs), shrink=0.85, extend="both", pad=0.02)
-    cb.set_label(r"local strain $\varepsilon_{xx,i}$")
+    cb.set_label(r"local strain $\varepsilon_{xx,i}$" if a.raw else
+                 r"$\varepsilon_{xx,i}-\langle\varepsilon_{xx}\rangle$")
     cp.save(fig, a.out, "fig2a_maps")
     return fig
 

@@ -520,9 +520,10 @@ class FigureScripts(unittest.TestCase):
         vmin, vmax = norms.pop()
         self.assertEqual(vmin, -vmax)
         self.assertGreater(vmax, 0)
-        for c, k in zip(colls, ks):
+        for c, k in zip(colls, ks):  # deviations from the packing mean (every valid grain, not the slab's)
             arr = np.ma.filled(c.get_array().astype(float), np.nan)
-            np.testing.assert_allclose(arr, self.ref["eps_xx"][k, sel], rtol=1e-14)
+            want = self.ref["eps_xx"][k, sel] - np.nanmean(self.ref["eps_xx"][k])
+            np.testing.assert_allclose(arr, want, rtol=1e-12, atol=1e-15)
             np.testing.assert_allclose(c.get_offsets(), xy, rtol=1e-12, atol=1e-12)
             self.assertEqual(c.get_cmap().name, "RdBu_r")
         cbars = [ax for ax in fig.axes if ax.get_label() == "<colorbar>"]
@@ -532,7 +533,7 @@ class FigureScripts(unittest.TestCase):
         mod = load_script("fig2a_maps")
         z0 = float((np.array([0.0, 0.0, 1 / 4 + 0.03]) @ self.h.T)[2])  # the second lattice layer
         fig = mod.main([self.ref_path, "--trajectory", self.traj, "--show", "0,3", "--z0", f"{z0:.6f}",
-                        "--vmax", "0.01", "--out", self.out("fig2a_b")])
+                        "--vmax", "0.01", "--raw", "--out", self.out("fig2a_b")])
         colls = [c for ax in fig.axes for c in ax.collections if (c.get_gid() or "").startswith("map:")]
         self.assertEqual([c.get_gid() for c in colls], ["map:0", "map:3"])
         self.assertEqual((colls[0].norm.vmin, colls[0].norm.vmax), (-0.01, 0.01))
