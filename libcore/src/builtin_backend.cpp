@@ -137,22 +137,22 @@ CreepResult OverdampedBackend::creep(const CreepProtocol& p, const CreepStart& s
   const std::unique_ptr<Integrator> integrator = make_integrator(p.integrator);
   // One rate function for the whole run: the system (neighbour list, workspaces) persists across steps.
   const RateFunction rates = [&system](const State& s, StateRates& r) { system(s, r); };
-  const std::vector<FrameEvent> frames = frame_schedule(p.schedule());
-
-  std::int64_t next_frame = 0;  // index into `frames` of the next frame to emit (after frame 0)
-  std::int64_t n_series = 0;    // dense samples emitted (entry k at k·observables_every)
+  FrameSchedule frames(p.schedule());  // generated on the fly: O(1) memory whatever the duration
+  std::int64_t n_series = 0;           // dense samples emitted (entry k at k·observables_every)
   if (start.resume) {
     const ResumePoint& rp = *start.resume;
     if (rp.state.size() != x.size())
       throw std::invalid_argument("creep: resume point has " + std::to_string(rp.state.size()) + " grains, the packing " +
                                   std::to_string(x.size()));
-    if (rp.n_frames < 1 || rp.n_frames - 1 > static_cast<std::int64_t>(frames.size()))
+    if (rp.n_frames < 1)
+      throw std::invalid_argument("creep: resume point n_frames = " + std::to_string(rp.n_frames) + " must be >= 1");
+    const std::int64_t skipped = frames.skip(rp.n_frames - 1);  // frame 0 is the start
+    if (skipped != rp.n_frames - 1)
       throw std::invalid_argument("creep: resume point n_frames = " + std::to_string(rp.n_frames) + " must be in [1, " +
-                                  std::to_string(frames.size() + 1) + "] for this frame schedule");
+                                  std::to_string(skipped + 1) + "] for this frame schedule");
     if (rp.n_series < 0) throw std::invalid_argument("creep: resume point n_series = " + std::to_string(rp.n_series) + " must be >= 0");
     rp.state.validate(static_cast<std::int32_t>(start.model.shapes.size()));
     x = rp.state;
-    next_frame = rp.n_frames - 1;  // frame 0 is the start
     n_series = rp.n_series;
   }
 
@@ -230,7 +230,7 @@ CreepResult OverdampedBackend::creep(const CreepProtocol& p, const CreepStart& s
   ResumePoint point;
   auto checkpoint = [&](bool final) {
     point.state = x;
-    point.n_frames = next_frame + 1;
+    point.n_frames = frames.position() + 1;
     point.n_series = n_series;
     CheckpointInfo ci;
     ci.point = &point;
@@ -243,11 +243,11 @@ CreepResult OverdampedBackend::creep(const CreepProtocol& p, const CreepStart& s
     s.completed = completed;
     s.step = x.step;
     s.time = x.time;
-    s.n_frames = next_frame + 1;
+    s.n_frames = frames.position() + 1;
     for (Observer* o : observers) o->on_finish(s);
     CreepResult r;
     r.end.state = x;
-    r.end.n_frames = next_frame + 1;
+    r.end.n_frames = frames.position() + 1;
     r.end.n_series = n_series;
     r.completed = completed;
     return r;
@@ -260,8 +260,8 @@ CreepResult OverdampedBackend::creep(const CreepProtocol& p, const CreepStart& s
   }
   const double dt = p.dt;
   std::uint64_t steps_since_checkpoint = 0;
-  while (next_frame < static_cast<std::int64_t>(frames.size())) {
-    const double t_frame = frames[static_cast<std::size_t>(next_frame)].time;
+  while (!frames.done()) {
+    const double t_frame = frames.peek().time;
     const double t_series = p.observables_every > 0.0 ? decimal_multiple(n_series, p.observables_every)
                                                       : std::numeric_limits<double>::infinity();
     const double t_event = std::min(t_frame, t_series);
@@ -277,10 +277,7 @@ CreepResult OverdampedBackend::creep(const CreepProtocol& p, const CreepStart& s
     }
     if (land) {
       x.time = t_event;
-      if (t_frame <= t_event) {
-        emit_frame(frames[static_cast<std::size_t>(next_frame)].kind);
-        ++next_frame;
-      }
+      if (t_frame <= t_event) emit_frame(frames.next().kind);
       if (t_series <= t_event) emit_sample();
     }
     Progress pr;

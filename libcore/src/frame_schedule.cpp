@@ -9,40 +9,114 @@
 
 namespace creepkit::core {
 
-std::vector<FrameEvent> frame_schedule(const FrameScheduleSpec& spec) {
+FrameSchedule::FrameSchedule(const FrameScheduleSpec& spec)
+    : duration_(spec.duration), bound_(spec.duration * (1 + 1e-12)), log_from_(spec.log_from),
+      per_decade_(spec.per_decade), every_(spec.every) {
   const double T = spec.duration;
   if (!(T > 0.0) || !std::isfinite(T))
     throw std::invalid_argument("frame_schedule: duration = " + format_number(T) + " [t_0] must be > 0 and finite");
   if (!std::isfinite(spec.log_from) || !std::isfinite(spec.every))
     throw std::invalid_argument("frame_schedule: frames-log-from = " + format_number(spec.log_from) + ", frames-every = " +
                                 format_number(spec.every) + " [t_0] must be finite");
-  const double bound = T * (1 + 1e-12);
-  std::vector<FrameEvent> ev;
-  if (spec.log_from > 0.0 && spec.per_decade > 0)
-    for (int k = 0;; ++k) {
-      const double t = spec.log_from * std::pow(10.0, static_cast<double>(k) / spec.per_decade);
-      if (t > bound) break;
-      ev.push_back({t, kFrameLog});
-    }
-  if (spec.every > 0.0)
-    for (std::int64_t k = 1;; ++k) {
-      const double t = decimal_multiple(k, spec.every);
-      if (t > bound) break;
-      ev.push_back({t, kFrameUniform});
-    }
+  has_log_ = log_from_ > 0.0 && per_decade_ > 0;
+  if (has_log_) advance_log();
+  has_uniform_ = every_ > 0.0;
+  if (has_uniform_) advance_uniform();
   for (double t : spec.at)
-    if (t > 0.0 && t <= bound) ev.push_back({t, kFrameRequested});
-  ev.push_back({T, kFrameNone});
-  // Stable: equal times keep the order log, uniform, requested, end (the kinds are OR-ed anyway).
-  std::stable_sort(ev.begin(), ev.end(), [](const FrameEvent& a, const FrameEvent& b) { return a.time < b.time; });
-  std::vector<FrameEvent> merged;
-  for (const FrameEvent& e : ev) {
-    if (!merged.empty() && std::abs(e.time - merged.back().time) <= 1e-9 * std::max(1.0, e.time))
-      merged.back().kind = static_cast<std::uint8_t>(merged.back().kind | e.kind);
-    else
-      merged.push_back(e);
+    if (t > 0.0 && t <= bound_) at_.push_back(t);
+  std::sort(at_.begin(), at_.end());
+  at_.shrink_to_fit();
+  load_next();
+}
+
+// The head of each family is computed when the family advances: log_k_ / uniform_k_ index the head.
+void FrameSchedule::advance_log() {
+  log_head_ = log_from_ * std::pow(10.0, static_cast<double>(log_k_) / per_decade_);
+  ++log_k_;
+  if (log_head_ > bound_) has_log_ = false;
+}
+
+void FrameSchedule::advance_uniform() {
+  uniform_head_ = decimal_multiple(uniform_k_, every_);
+  ++uniform_k_;
+  if (uniform_head_ > bound_) has_uniform_ = false;
+}
+
+bool FrameSchedule::has(Family f) const {
+  switch (f) {
+    case kLog: return has_log_;
+    case kUniform: return has_uniform_;
+    case kRequested: return at_next_ < at_.size();
+    case kEnd: return has_end_;
+    case kNoFamily: break;
   }
-  return merged;
+  return false;
+}
+
+double FrameSchedule::head(Family f) const {
+  switch (f) {
+    case kLog: return log_head_;
+    case kUniform: return uniform_head_;
+    case kRequested: return at_[at_next_];
+    case kEnd: return duration_;
+    case kNoFamily: break;
+  }
+  throw std::logic_error("FrameSchedule: no event left");
+}
+
+FrameSchedule::Family FrameSchedule::earliest_family() const {
+  Family first = kNoFamily;
+  for (Family f : {kLog, kUniform, kRequested, kEnd})  // strict <: of equal heads the earlier family comes first
+    if (has(f) && (first == kNoFamily || head(f) < head(first))) first = f;
+  return first;
+}
+
+FrameEvent FrameSchedule::pop_event() {
+  switch (earliest_family()) {
+    case kLog: {
+      const FrameEvent e{log_head_, kFrameLog};
+      advance_log();
+      return e;
+    }
+    case kUniform: {
+      const FrameEvent e{uniform_head_, kFrameUniform};
+      advance_uniform();
+      return e;
+    }
+    case kRequested:
+      return {at_[at_next_++], kFrameRequested};
+    case kEnd:
+      has_end_ = false;
+      return {duration_, kFrameNone};
+    case kNoFamily:
+      break;
+  }
+  throw std::logic_error("FrameSchedule: no event left");
+}
+
+void FrameSchedule::load_next() {
+  has_next_ = earliest_family() != kNoFamily;
+  if (!has_next_) return;
+  next_ = pop_event();
+  for (Family f = earliest_family(); f != kNoFamily; f = earliest_family()) {
+    const double t = head(f);
+    if (!(std::abs(t - next_.time) <= 1e-9 * std::max(1.0, t))) break;
+    next_.kind = static_cast<std::uint8_t>(next_.kind | pop_event().kind);
+  }
+}
+
+FrameEvent FrameSchedule::next() {
+  if (!has_next_) throw std::logic_error("FrameSchedule::next: the schedule is done");
+  const FrameEvent e = next_;
+  ++position_;
+  load_next();
+  return e;
+}
+
+std::int64_t FrameSchedule::skip(std::int64_t k) {
+  std::int64_t n = 0;
+  for (; n < k && has_next_; ++n) (void)next();
+  return n;
 }
 
 double decimal_multiple(std::int64_t k, double x) {

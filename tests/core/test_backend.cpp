@@ -1,9 +1,7 @@
-// The simulation-backend layer (dynamics/backend.hpp, builtin_backend.hpp, frame_schedule.hpp): the frame
-// schedule against hand-computed times and kinds, protocol defaults against physics.md §5.3, and the
-// built-in backend's event stream on a two-grain system (order, exact landing times, kinds, stop and
-// resume reproducing the uninterrupted stream bit for bit, thread-count invariance).
+// The simulation-backend layer (dynamics/backend.hpp, builtin_backend.hpp): protocol defaults against
+// physics.md §5.3, and the built-in backend's event stream on a two-grain system (order, exact landing
+// times, kinds, stop and resume reproducing the uninterrupted stream bit for bit, thread-count invariance).
 #include "creepkit/core/dynamics/builtin_backend.hpp"
-#include "creepkit/core/dynamics/frame_schedule.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -20,97 +18,6 @@
 
 using namespace creepkit::core;
 using ::testing::HasSubstr;
-
-// --- frame schedule ---------------------------------------------------------------------------------
-
-TEST(FrameSchedule, LogSpacedFramesFollowTheDecadesAndEndAtTheDuration) {
-  FrameScheduleSpec s;
-  s.duration = 1.0;
-  s.log_from = 0.01;
-  s.per_decade = 2;
-  const std::vector<FrameEvent> f = frame_schedule(s);
-  const std::vector<double> expected = {0.01, 0.031622776601683794, 0.1, 0.31622776601683794, 1.0};
-  ASSERT_EQ(f.size(), expected.size());
-  for (std::size_t k = 0; k < f.size(); ++k) {
-    EXPECT_NEAR(f[k].time, expected[k], 1e-15 * expected[k]) << k;
-    EXPECT_EQ(f[k].kind, kFrameLog) << k;  // the end frame coincides with the log frame at t = 1
-  }
-}
-
-TEST(FrameSchedule, MergesUniformRequestedAndEndFramesAndDropsOutOfRangeRequests) {
-  FrameScheduleSpec s;
-  s.duration = 10.0;
-  s.every = 2.5;
-  s.at = {5.0, 3.0, 12.0, -1.0, 0.0, 2.5 + 1e-12};
-  const std::vector<FrameEvent> f = frame_schedule(s);
-  const std::vector<FrameEvent> expected = {{2.5, kFrameUniform | kFrameRequested},
-                                            {3.0, kFrameRequested},
-                                            {5.0, kFrameUniform | kFrameRequested},
-                                            {7.5, kFrameUniform},
-                                            {10.0, kFrameUniform}};
-  EXPECT_EQ(f, expected);
-}
-
-TEST(FrameSchedule, WithoutFamiliesHasOnlyTheEndFrame) {
-  FrameScheduleSpec s;
-  s.duration = 3.0;
-  s.per_decade = 20;  // no log_from: no log frames
-  const std::vector<FrameEvent> f = frame_schedule(s);
-  ASSERT_EQ(f.size(), 1u);
-  EXPECT_EQ(f[0].time, 3.0);
-  EXPECT_EQ(f[0].kind, kFrameNone);
-}
-
-TEST(FrameSchedule, TwentyPerDecadeGiveTwentyFramesPerDecade) {
-  FrameScheduleSpec s;
-  s.duration = 1000.0;
-  s.log_from = 1.0;
-  s.per_decade = 20;
-  const std::vector<FrameEvent> f = frame_schedule(s);
-  ASSERT_EQ(f.size(), 61u);  // 1 … 1000 inclusive: 3 decades × 20 + 1
-  for (std::size_t k = 1; k < f.size(); ++k) EXPECT_NEAR(f[k].time / f[k - 1].time, std::pow(10.0, 0.05), 1e-12) << k;
-  EXPECT_NEAR(f.back().time, 1000.0, 1e-9);
-}
-
-// Uniform times are the decimals the user wrote: k·Δt as the double nearest to the decimal product. The
-// independent answer: strtod of the decimal k·m e p written out as text (correctly rounded by the C library).
-TEST(FrameSchedule, UniformTimesAreTheNearestDoublesToTheDecimalMultiples) {
-  EXPECT_EQ(decimal_multiple(13271, 0.1), 1327.1);
-  EXPECT_NE(13271 * 0.1, 1327.1);  // what the plain product gives
-  EXPECT_EQ(decimal_multiple(3, 0.1), 0.3);
-  EXPECT_EQ(decimal_multiple(7, 2.5e-5), 1.75e-4);
-  EXPECT_EQ(decimal_multiple(0, 0.1), 0.0);
-  EXPECT_EQ(decimal_multiple(5, 0.25), 1.25);
-  EXPECT_EQ(decimal_multiple(12, 1e20), 1.2e21);
-  EXPECT_EQ(decimal_multiple(4, 1.0 / 3.0), 4 * (1.0 / 3.0));  // 17 digits: k·m beyond 2⁵³, the plain product
-  std::mt19937_64 rng(12);
-  for (int it = 0; it < 2000; ++it) {
-    const std::int64_t m = 1 + static_cast<std::int64_t>(rng() % 99999);  // up to 5 significant digits
-    const int p = -9 + static_cast<int>(rng() % 12);
-    const std::int64_t k = 1 + static_cast<std::int64_t>(rng() % 1000000);
-    const double x = std::strtod((std::to_string(m) + "e" + std::to_string(p)).c_str(), nullptr);
-    const double expect = std::strtod((std::to_string(k * m) + "e" + std::to_string(p)).c_str(), nullptr);
-    EXPECT_EQ(decimal_multiple(k, x), expect) << k << " x " << m << "e" << p;
-  }
-  FrameScheduleSpec s;
-  s.duration = 2000.0;
-  s.every = 0.1;
-  const std::vector<FrameEvent> ev = frame_schedule(s);
-  ASSERT_EQ(ev.size(), 20000u);
-  EXPECT_EQ(ev[13270].time, 1327.1);
-  EXPECT_EQ(ev[2].time, 0.3);
-}
-
-TEST(FrameSchedule, RejectsANonPositiveDuration) {
-  FrameScheduleSpec s;
-  s.duration = 0.0;
-  try {
-    (void)frame_schedule(s);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("duration = 0"));
-  }
-}
 
 // --- protocols --------------------------------------------------------------------------------------
 

@@ -5,7 +5,8 @@
 //          by the Integrator named in the protocol (make_integrator, default Heun, physics.md §5.2).
 // Creep time stepping: steps of dt; a step that would pass the next event (a scheduled frame or a dense
 // sample at k·observables_every) is shortened to land on it exactly, and the clock is then set to the
-// event time. Deterministic: every kernel is (evaluate.hpp, heun.hpp), forces do not depend on when the
+// event time. The frames come from a FrameSchedule generated as the run goes (memory independent of the
+// duration); a resume skips the n_frames − 1 frames already written, O(n_frames). Deterministic: every kernel is (evaluate.hpp, heun.hpp), forces do not depend on when the
 // neighbour list was rebuilt, and the stepping depends only on the state and the counters of
 // ResumePoint, so a resumed run reproduces an uninterrupted one bit for bit. The same holds for a jam
 // resumed from a JammingCheckpoint.
