@@ -59,6 +59,7 @@ JamResult OverdampedBackend::jam(const JamProtocol& protocol, const JammingCheck
     p.step = static_cast<std::uint64_t>(g.iteration);
     p.steps_since_checkpoint = static_cast<std::uint64_t>(g.iteration - last_checkpoint);
     p.jamming = g;
+    p.skin = g.skin;
     p.report = report;
     return p;
   };
@@ -74,6 +75,7 @@ JamResult OverdampedBackend::jam(const JamProtocol& protocol, const JammingCheck
   hooks.checkpoint = [&](const JammingCheckpoint& ck) {
     CheckpointInfo ci;
     ci.jam = &ck;
+    ci.skin = ck.skin;
     for (Observer* o : observers) o->on_checkpoint(ci);
     last_checkpoint = ck.iteration;
   };
@@ -88,7 +90,8 @@ JamResult OverdampedBackend::jam(const JamProtocol& protocol, const JammingCheck
     return r;
   }
   {  // the converged iteration's progress line
-    const JammingProgress g{r.report.iterations, r.report.enthalpy_final, r.report.phi_final, r.report.residuals};
+    const JammingProgress g{r.report.iterations, r.report.enthalpy_final, r.report.phi_final, r.report.residuals,
+                            r.report.skin};
     (void)strongest(observers, progress_of(g, true));  // no step follows: requests are moot
   }
   EvaluationOptions eo;
@@ -235,6 +238,7 @@ CreepResult OverdampedBackend::creep(const CreepProtocol& p, const CreepStart& s
     CheckpointInfo ci;
     ci.point = &point;
     ci.final = final;
+    ci.skin = system.neighbor_list().skin_for(x.cell).skin;
     for (Observer* o : observers) o->on_checkpoint(ci);
   };
   auto finish = [&](bool completed) {
@@ -288,6 +292,7 @@ CreepResult OverdampedBackend::creep(const CreepProtocol& p, const CreepStart& s
     pr.time = x.time;
     pr.duration = p.duration;
     pr.steps_since_checkpoint = steps_since_checkpoint;
+    pr.skin = system.neighbor_list().skin_in_use();
     const Action a = strongest(observers, pr);
     if (a != Action::kContinue) {
       checkpoint(false);

@@ -106,7 +106,7 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p, const
   m.validate();
   if (hooks.resume) x = hooks.resume->state;
   x.validate(static_cast<std::int32_t>(m.shapes.size()));
-  NeighborList nl(m.interaction_range(), p.skin);
+  NeighborList nl(m.interaction_range(), p.skin, SkinFit::kShrinkToFit);
   Evaluation ev;
   EvaluationWorkspace ws;
   EvaluationOptions eo;
@@ -160,7 +160,7 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p, const
       done = res.max() < p.tolerance;
       mode = CellUpdate::kSymmetricGauge;
     }
-    const JammingProgress now{it, ev.energy + p.pressure * x.cell.volume(), vgrains / x.cell.volume(), res};
+    const JammingProgress now{it, ev.energy + p.pressure * x.cell.volume(), vgrains / x.cell.volume(), res, nl.skin_in_use()};
     if (hooks.progress && (done || it % progress_every == 0)) hooks.progress(now);
     if (done) {
       rep.converged = true;
@@ -174,7 +174,7 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p, const
                                ", stress " + num(res.stress) + " (relative to P; tolerance " + num(p.tolerance) + ")");
     const JammingRequest req = hooks.control ? hooks.control(now) : JammingRequest::kContinue;
     if (req != JammingRequest::kContinue && hooks.checkpoint) {
-      hooks.checkpoint(JammingCheckpoint{x, fire, mode, it, rep.enthalpy_initial, builds0 + nl.n_builds()});
+      hooks.checkpoint(JammingCheckpoint{x, fire, mode, it, rep.enthalpy_initial, builds0 + nl.n_builds(), nl.skin_for(x.cell).skin});
     }
     if (req == JammingRequest::kCheckpointAndStop) {
       rep.stopped = true;
@@ -192,6 +192,7 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p, const
   rep.phi_final = vgrains / x.cell.volume();
   rep.fire_restarts = fire.n_restarts;
   rep.neighbor_builds = builds0 + nl.n_builds();
+  rep.skin = nl.skin_for(x.cell);
   return rep;
 }
 
@@ -213,7 +214,7 @@ void rotate_to_symmetric_gauge(State& x) {
 
 double steepest_descent(State& x, const ContactModel& m, double P, double step, std::int64_t iterations, double skin,
                         CellUpdate mode) {
-  NeighborList nl(m.interaction_range(), skin);
+  NeighborList nl(m.interaction_range(), skin, SkinFit::kShrinkToFit);
   Evaluation ev;
   EvaluationWorkspace ws;
   EvaluationOptions eo;

@@ -30,7 +30,14 @@ double smallest_stretch(const Cell& now, const Cell& build) {
 
 }  // namespace
 
-NeighborList::NeighborList(double interaction_range, double skin) : r_c_(interaction_range), skin_(skin) {
+double fitted_skin(double requested, double interaction_range, const Cell& cell) {
+  const double half = 0.5 * cell.min_width();
+  if (interaction_range + requested < half) return requested;
+  return 0.5 * (half - interaction_range);
+}
+
+NeighborList::NeighborList(double interaction_range, double skin, SkinFit fit)
+    : r_c_(interaction_range), requested_skin_(skin), skin_(skin), fit_(fit) {
   if (!std::isfinite(interaction_range) || !(interaction_range > 0.0))
     throw std::invalid_argument("NeighborList: interaction range = " + format_number(interaction_range) +
                                 " must be finite and > 0 [d_p]");
@@ -38,9 +45,19 @@ NeighborList::NeighborList(double interaction_range, double skin) : r_c_(interac
     throw std::invalid_argument("NeighborList: skin = " + format_number(skin) + " must be finite and >= 0 [d_p]");
 }
 
+ListSkin NeighborList::skin_for(const Cell& cell) const {
+  const double skin = fit_ == SkinFit::kShrinkToFit ? fitted_skin(requested_skin_, r_c_, cell) : requested_skin_;
+  return {skin, 0.5 * cell.min_width()};
+}
+
 void NeighborList::build(const Cell& cell, std::span<const Eigen::Vector3d> s) {
-  const double r_list = list_radius();
   const double half = 0.5 * cell.min_width();
+  if (!(r_c_ < half))
+    throw std::invalid_argument("NeighborList: the cell's w_min/2 = " + format_number(half, 6) +
+                                " [d_p] is not above the contact range r_c = " + format_number(r_c_, 6) + " [d_p]: N = " +
+                                std::to_string(s.size()) + " grains are too few for this cell (use more grains)");
+  skin_ = skin_for(cell).skin;
+  const double r_list = list_radius();
   if (!(r_list < half))
     throw std::invalid_argument("NeighborList: list radius r_c + skin = " + format_number(r_c_) + " + " + format_number(skin_) +
                                 " = " + format_number(r_list) + " [d_p] must be < w_min/2 = " + format_number(half) +

@@ -79,7 +79,7 @@ void check_evaluation_finite(const Evaluation& ev, const State& x) {
 }
 
 OverdampedSystem::OverdampedSystem(ContactModel model, OverdampedParams params, double skin)
-    : model_(std::move(model)), params_(params), nl_(model_.interaction_range(), skin) {
+    : model_(std::move(model)), params_(params), nl_(model_.interaction_range(), skin, SkinFit::kShrinkToFit) {
   model_.validate();
   params_.validate();
 }

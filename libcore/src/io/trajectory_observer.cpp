@@ -139,7 +139,7 @@ void TrajectoryObserver::on_checkpoint(const core::CheckpointInfo& info) {
   ck.n_frames = info.point->n_frames;
   ck.n_series = info.point->n_series;
   ck.options = config_.run_options;
-  ck.extra = {{"pending_series", series_json(pending_)}, {"last_frame_step", last_frame_step_}};
+  ck.extra = {{"pending_series", series_json(pending_)}, {"last_frame_step", last_frame_step_}, {"neighbor_skin", info.skin}};
   write_checkpoint(config_.checkpoint, ck);
 }
 

@@ -7,14 +7,19 @@
 //    circumradius R; R_i + R_j ≤ 2 R_max in general).
 //  * skin δ (default 0.3 d_p, physics.md §2.3); list radius r_L = r_c + δ.
 //  * A build stores every pair with minimum-image |d_ij| < r_L at the build configuration (s⁰, h₀) and
-//    refuses (std::invalid_argument) a list radius r_L ≥ w_min/2 of the cell it is built in.
+//    refuses (std::invalid_argument) a list radius r_L ≥ w_min/2 of the cell it is built in — unless the
+//    list was made with SkinFit::kShrinkToFit: then each build uses fitted_skin(δ, r_c, h₀), the
+//    requested skin when it fits and half the room ½ (w_min/2 − r_c) otherwise, and refuses only a cell
+//    with w_min/2 ≤ r_c, where no list can hold the contact range. The skin in use is thus a function of
+//    the build cell alone (deterministic, thread-count independent); forces do not depend on it.
 //
 // Rebuild criterion (derived in docs/neighbors-and-stress.md): with the affine map F = h h₀⁻¹ and the
 // non-affine displacement u_i = r_i − F r_i⁰ = h (s_i − s_i⁰) (minimum-imaged), a pair closer than r_c
 // now satisfies |d⁰| ≤ ‖F⁻¹‖ (|d| + |u_i| + |u_j|) < (r_c + 2 u_max)/λ_min(F), λ_min the smallest
 // singular value of F (the smallest stretch). The list is therefore complete for r_c while
 //     u_max < d_allow = ½ (λ_min(F) r_L − r_c),
-// and must be rebuilt as soon as any |u_i| ≥ d_allow (or d_allow ≤ 0, or r_L ≥ w_min/2 now).
+// and must be rebuilt as soon as any |u_i| ≥ d_allow (or d_allow ≤ 0, or r_L ≥ w_min/2 now). With skin 0
+// the list holds the pairs within r_c exactly and is rebuilt whenever a grain or the cell has moved.
 // For a cell at rest (F = I) this is the familiar "half the skin".
 //
 // Layout: the FULL list (each grain's neighbours j ≠ i, ascending j: gather-style per-grain sums) in CSR
@@ -34,14 +39,33 @@ namespace creepkit::core {
 /// Default Verlet skin [d_p] (physics.md §2.3).
 inline constexpr double kDefaultSkin = 0.3;
 
+/// What a build does when r_c + δ does not fit below w_min/2 of the cell.
+enum class SkinFit {
+  kFixed,        ///< refuse (std::invalid_argument): the skin is exactly the requested one
+  kShrinkToFit,  ///< use fitted_skin(): a smaller skin for this build
+};
+
+/// The skin [d_p] a list of interaction range r_c [d_p] uses in `cell` when `requested` [d_p] may shrink:
+/// `requested` if r_c + requested < w_min/2, else ½ (w_min/2 − r_c) (half the room between the contact
+/// range and the minimum-image bound, leaving the other half for the cell to shrink before a rebuild).
+/// Pre: r_c < w_min/2 (else no skin fits; NeighborList::build throws).
+double fitted_skin(double requested, double interaction_range, const Cell& cell);
+
+/// A list's skin in use and the minimum-image bound it was fitted to.
+struct ListSkin {
+  double skin = 0.0;        ///< [d_p]
+  double half_width = 0.0;  ///< w_min/2 of the cell of the last build [d_p]
+};
+
 class NeighborList {
  public:
   /// interaction_range r_c > 0 and skin ≥ 0 [d_p], both finite; throws std::invalid_argument otherwise
   /// ("NeighborList: skin = -0.1 must be >= 0 [d_p]").
-  explicit NeighborList(double interaction_range, double skin = kDefaultSkin);
+  explicit NeighborList(double interaction_range, double skin = kDefaultSkin, SkinFit fit = SkinFit::kFixed);
 
-  /// Builds the lists for the configuration (cell, s). Throws std::invalid_argument if r_L ≥ w_min/2
-  /// (message names the list radius, r_c, the skin and w_min/2) or some s_i is not finite.
+  /// Builds the lists for the configuration (cell, s). Throws std::invalid_argument if some s_i is not
+  /// finite, if r_c ≥ w_min/2 (the message names w_min/2, r_c and N: too few grains for the cell), and
+  /// with SkinFit::kFixed if r_c + δ ≥ w_min/2 (the message names the list radius, r_c, δ and w_min/2).
   void build(const Cell& cell, std::span<const Eigen::Vector3d> s);
 
   /// True if the lists are not valid for (cell, s): never built, different N, r_L ≥ w_min/2 of `cell`,
@@ -58,8 +82,15 @@ class NeighborList {
   double max_displacement(const Cell& cell, std::span<const Eigen::Vector3d> s) const;
 
   double interaction_range() const { return r_c_; }
+  /// The skin in use [d_p]: the requested one, or (kShrinkToFit) the fitted_skin of the last build.
   double skin() const { return skin_; }
+  double requested_skin() const { return requested_skin_; }
   double list_radius() const { return r_c_ + skin_; }
+  /// skin() and w_min/2 of the cell of the last build. Pre: built.
+  ListSkin skin_in_use() const { return {skin_, 0.5 * cell0_.min_width()}; }
+  /// The skin a build in `cell` would use, and that cell's w_min/2: a function of the cell alone (what
+  /// outputs record, so that a resumed run records what the uninterrupted one does). Pre: r_c < w_min/2.
+  ListSkin skin_for(const Cell& cell) const;
   bool built() const { return built_; }
   /// Number of builds so far.
   std::uint64_t n_builds() const { return n_builds_; }
@@ -88,7 +119,9 @@ class NeighborList {
 
  private:
   double r_c_;
+  double requested_skin_;
   double skin_;
+  SkinFit fit_;
   bool built_ = false;
   std::uint64_t n_builds_ = 0;
   Cell cell0_;

@@ -68,7 +68,7 @@ struct CreepProtocol {
   double frames_every = 0.0;     ///< uniform frame spacing [t_0]; ≤ 0 = none
   std::vector<double> frames_at; ///< requested frame times [t_0]
   double observables_every = 0.0;///< dense MacroSample spacing [t_0]; ≤ 0 = only at frames
-  double skin = 0.3;             ///< neighbour-list skin [d_p] (> 0)
+  double skin = 0.3;             ///< neighbour-list skin [d_p] (> 0); smaller where the cell needs (fitted_skin)
   std::string integrator = "heun";  ///< make_integrator() name
 
   /// The dissipation parameters (D_r must be resolved, see resolve_creep_protocol).
@@ -156,6 +156,9 @@ struct Progress {
   double duration = 0.0;                 ///< [t_0] (creep)
   std::uint64_t steps_since_checkpoint = 0;  ///< creep steps / FIRE iterations since the last on_checkpoint
   JammingProgress jamming;               ///< jam only
+  /// The neighbour list's skin in use (≤ the protocol's skin: fitted_skin, neighbor_list.hpp) and the
+  /// w_min/2 it was fitted to [d_p], jam and creep.
+  ListSkin skin;
   /// jam: true every progress_every iterations and at the converged one (a progress line is due); the
   /// other calls only give observers the chance to ask for a checkpoint. Always true for creep.
   bool report = true;
@@ -177,6 +180,7 @@ struct CheckpointInfo {
   const ResumePoint* point = nullptr;        ///< creep: valid during the call only
   const JammingCheckpoint* jam = nullptr;    ///< jam: the FIRE position, valid during the call only
   bool final = false;                        ///< the run has reached its duration
+  double skin = 0.0;                         ///< the skin that fits this state's cell [d_p] (recorded; a resume refits it)
 };
 
 /// Handed to Observer::on_finish.

@@ -11,8 +11,11 @@
 // matrix of DOFs whose symmetric entries move together, so FIRE's inner products are Frobenius products.
 // Converged when (physics.md §4.4) max_i |F_i| < tol P d_p², max_i |M_i| < tol P d_p³ and
 // max_ab |σ_int − P I|_ab < tol P (tol = 1e−5). A minimum has F_i = 0, M_i = 0, σ_int = P I.
+// The neighbour list shrinks its skin where the shrinking cell needs it (SkinFit::kShrinkToFit,
+// neighbor_list.hpp); the minimisation does not depend on the skin (forces do not).
 #include "creepkit/core/contact/evaluate.hpp"
 #include "creepkit/core/dynamics/fire.hpp"
+#include "creepkit/core/neighbor_list.hpp"
 #include "creepkit/core/state.hpp"
 
 #include <cstdint>
@@ -37,7 +40,7 @@ struct JammingParams {
   double tolerance = 1e-5;            ///< residual tolerance relative to P (physics.md §4.4)
   std::int64_t max_iterations = 2000000;  ///< step cap; reaching it is a failure
   double cell_mass = 1.0;             ///< m_c of the cell DOFs (grain masses are 1)
-  double skin = 0.3;                  ///< neighbour-list skin [d_p]
+  double skin = 0.3;                  ///< requested neighbour-list skin [d_p]; smaller where the cell needs (fitted_skin)
   CellUpdate cell_update = CellUpdate::kAffine;
   FireParams fire = default_fire();   ///< Δt in units of sqrt(m/k_ref), k_ref = Y A_f²/V_p (set by default_fire)
   /// FIRE defaults of physics.md §4.2 with Δt_init = 0.1 and Δt_max = 0.7 (not 1) in sqrt(m/k_ref) units
@@ -64,6 +67,7 @@ struct JammingProgress {
   double enthalpy = 0.0;  ///< H = U + PΩ [Y d_p³]
   double phi = 0.0;       ///< N V_grain / Ω
   JammingResiduals residuals;
+  ListSkin skin;          ///< the neighbour list's skin in use and the cell it was fitted to
 };
 
 struct JammingReport {
@@ -75,6 +79,7 @@ struct JammingReport {
   JammingResiduals residuals;     ///< at the final state
   std::int64_t fire_restarts = 0;
   std::uint64_t neighbor_builds = 0;
+  ListSkin skin;                  ///< the skin that fits the final cell (NeighborList::skin_for, ≤ JammingParams::skin)
   bool stopped = false;           ///< returned on a kCheckpointAndStop request (not converged)
 };
 
@@ -89,6 +94,7 @@ struct JammingCheckpoint {
   std::int64_t iteration = 0;              ///< the iteration about to be taken
   double enthalpy_initial = 0.0;           ///< H of the start configuration [Y d_p³]
   std::uint64_t neighbor_builds = 0;       ///< neighbour-list builds so far
+  double skin = 0.0;                       ///< the skin that fits this state's cell [d_p] (recorded; a resume refits it)
 };
 
 /// What the caller asks for after an iteration's residuals are known.

@@ -48,7 +48,8 @@ void overdamped_rates(const State& state, const Evaluation& ev, const Overdamped
 double applied_enthalpy(double energy, const Cell& cell, const Cell& start_cell, const OverdampedParams& params);
 
 /// The whole-configuration evaluation packaged as a rate function for the integrator: owns the neighbour
-/// list (rebuilt whenever the state has moved out of it) and the workspaces. Every call evaluates the
+/// list (rebuilt whenever the state has moved out of it; its skin shrinks where the cell needs,
+/// SkinFit::kShrinkToFit) and the workspaces. Every call evaluates the
 /// state it is given; the last evaluation is kept. Deterministic: forces do not depend on when the list
 /// was built (evaluate.hpp), so a resumed run reproduces an uninterrupted one bit for bit.
 class OverdampedSystem {
