@@ -1,6 +1,7 @@
 #include "creepkit/core/dynamics/builtin_backend.hpp"
 
 #include "creepkit/core/dynamics/integrator_factory.hpp"
+#include "creepkit/core/dynamics/jammed_cell_bound.hpp"
 #include "creepkit/core/dynamics/random_sequential_addition.hpp"
 
 #include <algorithm>
@@ -28,6 +29,7 @@ double type_count(const ContactStatistics& cs, ContactType t) {
 JamResult OverdampedBackend::jam(const JamProtocol& protocol, const JammingCheckpoint* resume,
                                  std::span<Observer* const> observers) {
   protocol.validate();
+  require_jammable(protocol.n, protocol.model);  // before any work: no jammed cell of N grains could hold r_c
   JamResult r;
   if (resume) {
     if (static_cast<std::int64_t>(resume->state.size()) != protocol.n)

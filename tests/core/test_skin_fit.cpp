@@ -1,8 +1,10 @@
 // Neighbour lists whose skin shrinks to fit the cell (SkinFit::kShrinkToFit, neighbor_list.hpp): the
 // fitted skin is the requested one where it fits and half the room above r_c otherwise; such a list holds
 // every pair within r_c (O(N²) over explicit images) and refits as the cell shrinks; a cell below r_c is
-// refused naming N; skin 0 rebuilds on any motion; evaluations do not depend on the fitted skin.
+// refused naming N; skin 0 rebuilds on any motion; evaluations do not depend on the fitted skin. And the
+// a-priori bound on jammed cells (jammed_cell_bound.hpp): the smallest N against its defining inequality.
 #include "creepkit/core/contact/evaluate.hpp"
+#include "creepkit/core/dynamics/jammed_cell_bound.hpp"
 #include "creepkit/core/neighbor_list.hpp"
 #include "creepkit/core/random_packing.hpp"
 
@@ -144,6 +146,29 @@ TEST(ShrinkToFitList, EvaluationsDoNotDependOnTheFittedSkin) {
   for (std::size_t i = 0; i < x.size(); ++i) {
     EXPECT_EQ(a.force[i], b.force[i]) << i;
     EXPECT_EQ(a.moment[i], b.moment[i]) << i;
+  }
+}
+
+TEST(JammedCellBound, TheSmallestNIsTheFirstWhoseCubicCellAtTheBoundHoldsTheContactRange) {
+  for (const char* name : {"octahedron", "cube", "tetrahedron"}) {
+    const ConvexPolyhedron shape = make_shape(name);
+    const double r_c = 2.0 * shape.circumradius();
+    const std::int64_t n = smallest_jammable_n(r_c, shape.volume());
+    // Defining inequality, written out: ½ (N V / φ)^{1/3} > r_c.
+    auto fits = [&](std::int64_t k) { return 0.5 * std::cbrt(k * shape.volume() / kJammedPhiLowerBound) > r_c; };
+    EXPECT_TRUE(fits(n)) << name;
+    EXPECT_FALSE(fits(n - 1)) << name;
+    ContactModel m = ContactModel::octahedra();
+    m.shapes = {shape};
+    m.law.normalising_volume = shape.volume();
+    EXPECT_NO_THROW(require_jammable(n, m)) << name;
+    try {
+      require_jammable(n - 1, m);
+      ADD_FAILURE() << name << ": no exception";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr("N = " + std::to_string(n - 1) + " grains cannot jam")) << name;
+      EXPECT_THAT(e.what(), HasSubstr("use N >= " + std::to_string(n))) << name;
+    }
   }
 }
 
