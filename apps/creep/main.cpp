@@ -7,6 +7,7 @@
 // prints the progress. --resume continues bit for bit.
 #include "checkpoint_every.hpp"
 #include "cli.hpp"
+#include "skin_notice.hpp"
 #include "stop_signal.hpp"
 #include "parse_numbers.hpp"
 
@@ -126,7 +127,7 @@ int main(int argc, char** argv) {
          "checkpoint interval: wall time (10min, 90s) or steps (5000steps); also on SIGINT/SIGTERM")  //
         ("checkpoint", po::value<std::string>(&ckpt_path), "checkpoint file (default OUTPUT.ckpt)")  //
         ("resume", po::bool_switch(&resume), "continue from the checkpoint; refuses changed options")  //
-        ("skin", po::value<double>(&skin)->default_value(0.0), "neighbour-list skin [d_p]; 0 = the packing's (else 0.3)");
+        ("skin", po::value<double>(&skin)->default_value(0.0), "neighbour-list skin [d_p]; 0 = the packing's (else 0.3); smaller where the cell needs (said once)");
     app::add_common_options(desc, common);
     po::options_description hidden;
     hidden.add_options()("packing", po::value<std::string>(&packing_path)->required(), "packing file");
@@ -207,7 +208,8 @@ int main(int argc, char** argv) {
     }
     const bool tty = ::isatty(2) && !common.quiet;
     RunControl control(ckpt_every, common.quiet, tty);
-    core::Observer* const observers[] = {trajectory.get(), &control};
+    app::SkinNotice skin_notice(app, cp.skin, packing.model.interaction_range());
+    core::Observer* const observers[] = {trajectory.get(), &control, &skin_notice};
     app::catch_stop_signals();
     core::OverdampedBackend backend;
     const core::CreepResult res = backend.creep(cp, start, observers);

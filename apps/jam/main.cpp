@@ -6,6 +6,7 @@
 // bit for bit: the packing is the one the uninterrupted run writes.
 #include "checkpoint_every.hpp"
 #include "cli.hpp"
+#include "skin_notice.hpp"
 #include "stop_signal.hpp"
 
 #include "creepkit/core/contact/contact_statistics.hpp"
@@ -94,6 +95,7 @@ void write_jam_checkpoint(const std::string& path, const creepkit::core::Jamming
               {"cell_update", cell_update_name(jc.cell_update)},
               {"enthalpy_initial", jc.enthalpy_initial},
               {"neighbor_builds", jc.neighbor_builds},
+              {"neighbor_skin", jc.skin},
               {"wall_seconds", wall_seconds},
               {"fire",
                {{"dt", jc.fire.dt},
@@ -170,7 +172,7 @@ int main(int argc, char** argv) {
         ("summary", po::value<std::string>(&summary_path), "also write the JSON summary to this file")  //
         ("tolerance", po::value<double>(&jp.tolerance)->default_value(1e-5), "force, moment and stress residuals relative to P")  //
         ("max-iterations", po::value<std::int64_t>(&jp.max_iterations)->default_value(2000000), "FIRE step cap (a failure when reached)")  //
-        ("skin", po::value<double>(&jp.skin)->default_value(0.3), "neighbour-list skin [d_p] (small packings need <= 0.15)")  //
+        ("skin", po::value<double>(&jp.skin)->default_value(0.3), "neighbour-list skin [d_p]; smaller where the cell needs (said once)")  //
         ("cell-mass", po::value<double>(&jp.cell_mass)->default_value(1.0), "FIRE mass of the cell DOFs")  //
         ("fire-dt-max", po::value<double>(&fire_dt_max)->default_value(1.0), "FIRE largest time step [sqrt(m/k_ref)], physics.md 4.2")  //
         ("rsa-attempts", po::value<std::int64_t>(&rsa_attempts)->default_value(10000000), "RSA placement attempts per grain")  //
@@ -225,7 +227,8 @@ int main(int argc, char** argv) {
     protocol.progress_every = tty ? 200 : 5000;
     JamControl control(ckpt_every, common.quiet, tty,
                        [&](const core::JammingCheckpoint& jc) { write_jam_checkpoint(ckpt_path, jc, run_options, wall_total()); });
-    core::Observer* const observers[] = {&control};
+    app::SkinNotice skin_notice(app, jp.skin, model.interaction_range());
+    core::Observer* const observers[] = {&control, &skin_notice};
     app::catch_stop_signals();
     core::OverdampedBackend backend;
     const core::JamResult jr = backend.jam(protocol, resume_point ? &*resume_point : nullptr, observers);
@@ -273,7 +276,9 @@ int main(int argc, char** argv) {
       summary["resumed_at_iteration"] = resume_point->iteration;
       summary["wall_seconds_before_resume"] = wall_before;
     }
-    json params = io::model_parameters(model, pressure, {{"seed", seed}, {"skin", jp.skin}, {"jamming", summary}});
+    // The skin that fits the final cell (creepkit-creep's default), and the one asked for if that is larger.
+    json params = io::model_parameters(model, pressure, {{"seed", seed}, {"skin", rep.skin.skin}, {"jamming", summary}});
+    if (rep.skin.skin != jp.skin) params["skin_requested"] = jp.skin;
     io::write_packing(output, state, ev, params, app::command_line(argc, argv));
     const std::string text = summary.dump(2);
     if (!summary_path.empty()) {
