@@ -11,8 +11,8 @@ struct CheckpointEvery {
   std::int64_t steps = 0;  ///< > 0: a checkpoint every this many steps (then seconds = 0)
 };
 
-/// Parses "10min", "90s" or "5000steps" (positive numbers). Throws boost::program_options::error naming
-/// the option and the value otherwise.
+/// Parses "10min", "90s" or "5000steps" (positive finite numbers; a step count a whole number up to 9e18).
+/// Throws boost::program_options::error naming the option and the value (quoted with core::excerpt) otherwise.
 CheckpointEvery parse_checkpoint_every(const std::string& text);
 
 /// True when a checkpoint is due after `steps` steps and `seconds` of wall time since the last one.

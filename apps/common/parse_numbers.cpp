@@ -1,5 +1,7 @@
 #include "parse_numbers.hpp"
 
+#include "creepkit/core/excerpt.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -24,7 +26,7 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
     const std::size_t end = text.find(',', pos);
     const std::string tok = text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
     const std::optional<double> v = parse_finite_number(tok);
-    if (!v) throw std::invalid_argument(option + ": '" + tok + "' is not a finite number (expected a comma-separated list)");
+    if (!v) throw std::invalid_argument(option + ": '" + core::excerpt(tok) + "' is not a finite number (expected a comma-separated list)");
     out.push_back(*v);
     if (end == std::string::npos) break;
     pos = end + 1;

@@ -6,8 +6,11 @@
 // (`duration`, `frames_at`, `frames_from`, `uniform_every`, `observables_every`, `analysis_t_a`,
 // `analysis_t_b`, `dt_check_duration`, `sensitivity_duration`) in τ_1 of the group's pilot (physics.md §7.8).
 // σ_ext > 0 compresses along x (physics.md §3.3).
-// Errors: std::invalid_argument "<file>: [section] key = value: <problem> (<allowed> [unit])".
+// Errors: std::invalid_argument "<file>: [section] key = value: <problem> (<allowed> [unit])", one line:
+// what the file says (section, key, value) is quoted with core::excerpt (cut, non-printables escaped).
 // Header-only so the unit tests (tests/apps) can use it without a library of their own.
+#include "creepkit/core/excerpt.hpp"
+
 #include <boost/property_tree/ini_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
 
@@ -89,7 +92,7 @@ namespace detail {
 
 inline std::string where(const std::filesystem::path& file, const std::string& section, const std::string& key,
                          const std::string& value) {
-  return file.string() + ": [" + section + "] " + key + " = " + value + ": ";
+  return file.string() + ": [" + core::excerpt(section) + "] " + core::excerpt(key) + " = " + core::excerpt(value) + ": ";
 }
 
 /// Drops an inline comment: whitespace followed by ';' or '#' (ini_parser only knows whole-line comments).
@@ -177,7 +180,8 @@ class Section {
     for (const auto& kv : tree_) {
       if (used_.count(kv.first)) continue;
       if (!kv.second.empty())
-        throw std::invalid_argument(file_.string() + ": [" + name_ + "] " + kv.first + ": nested keys are not allowed");
+        throw std::invalid_argument(file_.string() + ": [" + core::excerpt(name_) + "] " + core::excerpt(kv.first) +
+                                    ": nested keys are not allowed");
       std::string list;
       for (const auto& a : allowed) {
         if (!list.empty()) list += ", ";
@@ -192,7 +196,7 @@ class Section {
   double to_double(const std::string& key, const std::string& value, const std::string& tok) const {
     char* end = nullptr;
     const double x = std::strtod(tok.c_str(), &end);
-    if (tok.empty() || *end != '\0' || !std::isfinite(x)) fail(key, value, "'" + tok + "' is not a finite number");
+    if (tok.empty() || *end != '\0' || !std::isfinite(x)) fail(key, value, "'" + core::excerpt(tok) + "' is not a finite number");
     return x;
   }
   double check_number(const std::string& key, const std::string& value, double x, double lo, double hi,
@@ -229,7 +233,7 @@ inline StudyConfig parse_study_config(const std::filesystem::path& file) {
   } catch (const pt::ini_parser_error& e) {
     std::string msg = file.string() + ": ";
     if (e.line() > 0) msg += "line " + std::to_string(e.line()) + ": ";
-    msg += e.message();
+    msg += core::excerpt(e.message(), 200);
     throw std::invalid_argument(msg);
   }
   StudyConfig cfg;
@@ -238,7 +242,7 @@ inline StudyConfig parse_study_config(const std::filesystem::path& file) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   for (const auto& kv : tree) {
     if (kv.second.empty() && !kv.second.data().empty())
-      throw std::invalid_argument(file.string() + ": key " + kv.first + " outside a section (put it under [study])");
+      throw std::invalid_argument(file.string() + ": key " + core::excerpt(kv.first) + " outside a section (put it under [study])");
     detail::Section s(file, kv.first, kv.second);
     if (kv.first == "study") {
       if (s.has("output")) cfg.output = detail::resolve(base, s.raw("output"));
@@ -253,7 +257,8 @@ inline StudyConfig parse_study_config(const std::filesystem::path& file) {
     g.name = kv.first;
     for (char c : g.name)
       if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
-        throw std::invalid_argument(file.string() + ": [" + g.name + "]: group names may only use letters, digits, '-', '_', '.'");
+        throw std::invalid_argument(file.string() + ": [" + core::excerpt(g.name) +
+                                    "]: group names may only use letters, digits, '-', '_', '.'");
     const std::string stage = s.text("stage", "creep");
     if (stage == "jam") g.stage = GroupStage::kJam;
     else if (stage == "pilot") g.stage = GroupStage::kPilot;

@@ -1,6 +1,7 @@
 #include "creepkit/core/dynamics/integrator_factory.hpp"
 
 #include "creepkit/core/dynamics/rkc.hpp"
+#include "creepkit/core/excerpt.hpp"
 
 #include <charconv>
 #include <stdexcept>
@@ -36,14 +37,14 @@ std::unique_ptr<Integrator> make_integrator(const std::string& name) {
     const bool all_digits = !digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos;
     if (all_digits && r.ec == std::errc::result_out_of_range) s = kRkcMaxStages + 1;  // reported as out of range
     else if (!all_digits || r.ec != std::errc() || r.ptr != last)
-      throw std::invalid_argument("integrator \"" + name + "\": stage count \"" + digits +
+      throw std::invalid_argument("integrator \"" + excerpt(name) + "\": stage count \"" + excerpt(digits) +
                                   "\" is not a whole number (use e.g. rkc2:16; known: " + known_names() + ")");
     if (s < kRkcMinStages || s > kRkcMaxStages)
-      throw std::invalid_argument("integrator \"" + name + "\": stages = " + digits + " must be in [" +
+      throw std::invalid_argument("integrator \"" + excerpt(name) + "\": stages = " + excerpt(digits) + " must be in [" +
                                   std::to_string(kRkcMinStages) + ", " + std::to_string(kRkcMaxStages) + "]");
     return std::make_unique<RkcIntegrator>(s);
   }
-  throw std::invalid_argument("unknown integrator \"" + name + "\" (known: " + known_names() + ")");
+  throw std::invalid_argument("unknown integrator \"" + excerpt(name) + "\" (known: " + known_names() + ")");
 }
 
 }  // namespace creepkit::core

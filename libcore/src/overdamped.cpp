@@ -1,4 +1,5 @@
 #include "creepkit/core/dynamics/overdamped.hpp"
+#include "creepkit/core/excerpt.hpp"
 #include "creepkit/core/format.hpp"
 
 #include "creepkit/core/strain.hpp"
@@ -18,7 +19,7 @@ std::string num(double x) { return format_number(x, 12); }
 DissipationMode parse_dissipation_mode(const std::string& name) {
   if (name == "A" || name == "a") return DissipationMode::kA;
   if (name == "B" || name == "b") return DissipationMode::kB;
-  throw std::invalid_argument("dissipation mode '" + name + "': must be A (seed-literal lattice) or B (Cartesian)");
+  throw std::invalid_argument("dissipation mode '" + excerpt(name) + "': must be A (seed-literal lattice) or B (Cartesian)");
 }
 
 void OverdampedParams::validate() const {

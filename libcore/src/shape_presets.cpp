@@ -1,5 +1,6 @@
 // Shape presets with in-sphere diameter d_p (physics.md §1.1 for the octahedron).
 #include "creepkit/core/shapes/convex_polyhedron.hpp"
+#include "creepkit/core/excerpt.hpp"
 
 #include <Eigen/Geometry>
 
@@ -99,7 +100,7 @@ ConvexPolyhedron make_shape(std::string_view name, double d_p) {
   if (name == "octahedron") return make_octahedron(d_p);
   if (name == "cube") return make_cube(d_p);
   if (name == "tetrahedron") return make_tetrahedron(d_p);
-  throw std::invalid_argument("make_shape: unknown shape '" + std::string(name) +
+  throw std::invalid_argument("make_shape: unknown shape '" + excerpt(name) +
                               "'; allowed: octahedron, cube, tetrahedron");
 }
 

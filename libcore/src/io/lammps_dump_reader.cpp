@@ -1,6 +1,8 @@
 // LAMMPS `dump custom` text reader (build-notes §5): indexed once by byte offset, frames parsed on demand.
 #include "reader_factories.hpp"
 
+#include "creepkit/core/excerpt.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -160,7 +162,7 @@ void LammpsDumpReader::setup_columns(const std::vector<std::string_view>& cols, 
   std::map<std::string, int, std::less<>> at;
   for (std::size_t c = 0; c < cols.size(); ++c) {
     if (!at.emplace(std::string(cols[c]), static_cast<int>(c)).second)
-      fail(line, "column '" + std::string(cols[c]) + "' appears twice in ITEM: ATOMS");
+      fail(line, "column '" + core::excerpt(cols[c]) + "' appears twice in ITEM: ATOMS");
   }
   ncol_ = cols.size();
   auto find = [&](const std::string& name) {
@@ -189,7 +191,7 @@ void LammpsDumpReader::setup_columns(const std::vector<std::string_view>& cols, 
       throw std::invalid_argument(file_ + ": quat_columns needs 4 names (w x y z), got " + std::to_string(opt_.quat_columns.size()));
     qn = opt_.quat_columns;
     for (const auto& n : qn)
-      if (find(n) < 0) fail(line, "quaternion column '" + n + "' is not in ITEM: ATOMS");
+      if (find(n) < 0) fail(line, "quaternion column '" + core::excerpt(n) + "' is not in ITEM: ATOMS");
   } else if (find("quatw") >= 0 && find("quati") >= 0 && find("quatj") >= 0 && find("quatk") >= 0) {
     qn = {"quatw", "quati", "quatj", "quatk"};
   } else {
@@ -202,7 +204,7 @@ void LammpsDumpReader::setup_columns(const std::vector<std::string_view>& cols, 
     }
     if (cand.size() == 1) qn = {cand[0] + "[1]", cand[0] + "[2]", cand[0] + "[3]", cand[0] + "[4]"};
     else if (cand.size() > 1)
-      warnings_.push_back(file_ + ": several computes could be quaternions (" + cand[0] + ", " + cand[1] +
+      warnings_.push_back(file_ + ": several computes could be quaternions (" + core::excerpt(cand[0]) + ", " + core::excerpt(cand[1]) +
                           ", ...): none read; name the columns with quat_columns");
   }
   for (std::size_t a = 0; a < qn.size(); ++a) c_q_[a] = find(qn[a]);
@@ -236,24 +238,24 @@ void LammpsDumpReader::index() {
       pending = next();
       continue;
     }
-    if (l.substr(0, 5) != "ITEM:") fail(lineno, "expected an ITEM: line, got '" + std::string(l.substr(0, 60)) + "'");
+    if (l.substr(0, 5) != "ITEM:") fail(lineno, "expected an ITEM: line, got '" + core::excerpt(l) + "'");
     const std::string_view item = trim(l.substr(5));
     const std::int64_t item_line = lineno;
     if (item == "TIMESTEP") {
       value_line("TIMESTEP");
       std::int64_t s = 0;
-      if (!to_int(trim(line), s)) fail(lineno, "TIMESTEP '" + line + "' is not an integer");
+      if (!to_int(trim(line), s)) fail(lineno, "TIMESTEP '" + core::excerpt(trim(line)) + "' is not an integer");
       step = s;
       have_step = true;
       pending = next();
     } else if (item == "TIME") {
       value_line("TIME");
-      if (!to_double(trim(line), time) || !std::isfinite(time)) fail(lineno, "TIME '" + line + "' is not a finite number");
+      if (!to_double(trim(line), time) || !std::isfinite(time)) fail(lineno, "TIME '" + core::excerpt(trim(line)) + "' is not a finite number");
       pending = next();
     } else if (item == "NUMBER OF ATOMS") {
       value_line("NUMBER OF ATOMS");
       std::int64_t n = 0;
-      if (!to_int(trim(line), n) || n < 1) fail(lineno, "NUMBER OF ATOMS '" + line + "' is not a positive integer");
+      if (!to_int(trim(line), n) || n < 1) fail(lineno, "NUMBER OF ATOMS '" + core::excerpt(trim(line)) + "' is not a positive integer");
       if (n_ > 0 && n != n_)
         fail(lineno, "NUMBER OF ATOMS = " + std::to_string(n) + ", but the first frame has " + std::to_string(n_) +
                          " (N must not change between frames)");
@@ -264,7 +266,7 @@ void LammpsDumpReader::index() {
       const bool tri = std::find(tok.begin(), tok.end(), "xy") != tok.end();
       for (const auto& t : tok)
         if (t.size() == 2 && t != "pp" && t != "xy" && t != "xz" && t != "yz")
-          warnings_.push_back(file_ + ": line " + std::to_string(lineno) + ": boundary '" + std::string(t) +
+          warnings_.push_back(file_ + ": line " + std::to_string(lineno) + ": boundary '" + core::excerpt(t) +
                               "' is not periodic; the box is treated as periodic");
       double b[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
       for (int a = 0; a < 3; ++a) {
@@ -275,7 +277,7 @@ void LammpsDumpReader::index() {
           fail(lineno, "BOX BOUNDS line has " + std::to_string(v.size()) + " numbers, expected " + std::to_string(want));
         for (std::size_t c = 0; c < want; ++c)
           if (!to_double(v[c], b[a][c]) || !std::isfinite(b[a][c]))
-            fail(lineno, "BOX BOUNDS value '" + std::string(v[c]) + "' is not a finite number");
+            fail(lineno, "BOX BOUNDS value '" + core::excerpt(v[c]) + "' is not a finite number");
       }
       box_line = lineno - 2;
       const double xy = b[0][2], xz = b[1][2], yz = b[2][2];
@@ -303,7 +305,7 @@ void LammpsDumpReader::index() {
         setup_columns(split(cols), item_line);
         n_ = natoms;
       } else if (cols != columns_) {
-        fail(item_line, "ITEM: ATOMS columns '" + cols + "' differ from the first frame's '" + columns_ + "'");
+        fail(item_line, "ITEM: ATOMS columns '" + core::excerpt(cols) + "' differ from the first frame's '" + core::excerpt(columns_) + "'");
       }
       FrameIndex fi;
       fi.step = step;
@@ -338,7 +340,7 @@ void LammpsDumpReader::index() {
       pending = next();
       while (pending && trim(line).substr(0, 5) != "ITEM:") {
         if (units && !trim(line).empty() && frames_.empty())
-          warnings_.push_back(file_ + ": dump declares units '" + std::string(trim(line)) +
+          warnings_.push_back(file_ + ": dump declares units '" + core::excerpt(trim(line)) +
                               "'; lengths are used as stored times length_scale");
         pending = next();
       }
@@ -412,13 +414,13 @@ Parsed LammpsDumpReader::parse(std::size_t k) {
     auto num = [&](int c) {
       double v = 0;
       if (!to_double(tok[static_cast<std::size_t>(c)], v))
-        fail(lineno, "column " + std::to_string(c + 1) + " '" + std::string(tok[static_cast<std::size_t>(c)]) + "' is not a number");
-      if (!std::isfinite(v)) fail(lineno, "column " + std::to_string(c + 1) + " is not finite (" + std::string(tok[static_cast<std::size_t>(c)]) + ")");
+        fail(lineno, "column " + std::to_string(c + 1) + " '" + core::excerpt(tok[static_cast<std::size_t>(c)]) + "' is not a number");
+      if (!std::isfinite(v)) fail(lineno, "column " + std::to_string(c + 1) + " is not finite (" + core::excerpt(tok[static_cast<std::size_t>(c)]) + ")");
       return v;
     };
     if (c_id_ >= 0) {
       if (!to_int(tok[static_cast<std::size_t>(c_id_)], id[r]))
-        fail(lineno, "id '" + std::string(tok[static_cast<std::size_t>(c_id_)]) + "' is not an integer");
+        fail(lineno, "id '" + core::excerpt(tok[static_cast<std::size_t>(c_id_)]) + "' is not an integer");
     } else {
       id[r] = static_cast<std::int64_t>(r) + 1;
     }
@@ -427,6 +429,7 @@ Parsed LammpsDumpReader::parse(std::size_t k) {
       for (int a = 0; a < 3; ++a) p.max_digits = std::max(p.max_digits, significant_digits(tok[static_cast<std::size_t>(c_pos_[a])]));
     if (scaled) pos[r] = h * x;
     else pos[r] = ls * (x - fi.origin);
+    if (!pos[r].allFinite()) fail(lineno, "position overflows to a non-finite value (a coordinate too large for the box)");
     if (!q.empty()) {
       Eigen::Quaterniond qi(num(c_q_[0]), num(c_q_[1]), num(c_q_[2]), num(c_q_[3]));
       const double norm = qi.norm();
@@ -439,7 +442,7 @@ Parsed LammpsDumpReader::parse(std::size_t k) {
       for (int a = 0; a < 3; ++a) {
         std::int64_t v = 0;
         if (!to_int(tok[static_cast<std::size_t>(c_img_[a])], v) || v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
-          fail(lineno, "image counter '" + std::string(tok[static_cast<std::size_t>(c_img_[a])]) + "' is not an integer");
+          fail(lineno, "image counter '" + core::excerpt(tok[static_cast<std::size_t>(c_img_[a])]) + "' is not an integer");
         img[r][a] = static_cast<int>(v);
       }
     }
@@ -468,6 +471,10 @@ void LammpsDumpReader::compute_unwrap() {
   const auto n = static_cast<std::size_t>(n_);
   std::vector<Eigen::Vector3d> s_prev;
   std::vector<std::int64_t> id_prev;
+  // Accumulated image counters, kept in the range of the int counters of core::Frame.
+  std::vector<Eigen::Matrix<std::int64_t, 3, 1>> total(n, Eigen::Matrix<std::int64_t, 3, 1>::Zero());
+  constexpr double kMaxJump = 1 << 30;
+  constexpr std::int64_t kMaxImage = std::numeric_limits<int>::max();
   for (std::size_t k = 0; k < frames_.size(); ++k) {
     Parsed p = parse(k);
     const core::Cell& cell = frames_[k].cell;
@@ -487,7 +494,20 @@ void LammpsDumpReader::compute_unwrap() {
               << "w_min/4 = " << limit << ": cannot unwrap without image counters (dump ix iy iz, or xu yu zu)";
           fail(frames_[k].atoms_line + static_cast<std::int64_t>(p.row[i]), msg.str());
         }
+        // Checked before the conversion to int: a corrupt coordinate (e.g. -1e308) gives a shift of
+        // ~1e307 box lengths (or NaN), which no int holds.
+        if (!(shift.cwiseAbs().maxCoeff() <= kMaxJump)) {
+          std::ostringstream msg;
+          msg.precision(6);
+          msg << "grain id " << p.id[i] << " jumped " << shift.cwiseAbs().maxCoeff()
+              << " box lengths since the previous frame: the coordinate is outside any image of the box";
+          fail(frames_[k].atoms_line + static_cast<std::int64_t>(p.row[i]), msg.str());
+        }
         const Eigen::Vector3i jump = (-shift).cast<int>();
+        total[i] += jump.cast<std::int64_t>();
+        if (total[i].cwiseAbs().maxCoeff() > kMaxImage)
+          fail(frames_[k].atoms_line + static_cast<std::int64_t>(p.row[i]),
+               "grain id " + std::to_string(p.id[i]) + ": the unwrapped image counter leaves the int range");
         if (jump != Eigen::Vector3i::Zero()) jumps_.push_back({static_cast<std::int64_t>(k), i, jump});
       }
     }

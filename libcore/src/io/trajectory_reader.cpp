@@ -3,6 +3,8 @@
 #include "h5_detail.hpp"
 #include "reader_factories.hpp"
 
+#include "creepkit/core/excerpt.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -12,7 +14,7 @@ TrajectoryFormat parse_trajectory_format(std::string_view name) {
   if (name == "auto") return TrajectoryFormat::kAuto;
   if (name == "h5md") return TrajectoryFormat::kH5md;
   if (name == "lammps") return TrajectoryFormat::kLammps;
-  throw std::invalid_argument("trajectory format '" + std::string(name) + "' unknown; allowed: auto, h5md, lammps");
+  throw std::invalid_argument("trajectory format '" + core::excerpt(name) + "' unknown; allowed: auto, h5md, lammps");
 }
 
 std::unique_ptr<TrajectoryReader> open_trajectory(const std::filesystem::path& path, TrajectoryFormat format,
