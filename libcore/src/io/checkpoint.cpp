@@ -2,6 +2,10 @@
 
 #include "creepkit/io/result_file.hpp"
 
+#include "creepkit/core/excerpt.hpp"
+
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace creepkit::io {
@@ -27,6 +31,21 @@ Eigen::Matrix3d matrix(const ResultDataset<double>& d, const std::filesystem::pa
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) m(r, c) = d.data[static_cast<std::size_t>(3 * r + c)];
   return m;
+}
+
+nlohmann::json json_dataset(const std::filesystem::path& p, const char* name) {
+  try {
+    return nlohmann::json::parse(read_string_dataset(p, name));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(p.string() + ": " + name + ": not JSON text: " + core::excerpt(e.what(), 200));
+  }
+}
+
+/// Rows of a [n][width] dataset as finite numbers (a corrupt checkpoint must not start a run with NaN).
+void require_finite(const ResultDataset<double>& d, const std::filesystem::path& p, const char* name) {
+  for (std::size_t k = 0; k < d.data.size(); ++k)
+    if (!std::isfinite(d.data[k]))
+      throw std::runtime_error(p.string() + ": " + name + ": value " + std::to_string(k) + " is not finite");
 }
 
 }  // namespace
@@ -64,6 +83,9 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   if (s.dims.size() != 2 || s.dims[1] != 3 || su.dims != s.dims || q.dims.size() != 2 || q.dims[0] != s.dims[0] ||
       q.dims[1] != 4)
     throw std::runtime_error(path.string() + ": /state: inconsistent shapes of s, s_unwrapped, q");
+  require_finite(s, path, "/state/s");
+  require_finite(su, path, "/state/s_unwrapped");
+  require_finite(q, path, "/state/q");
   const auto n = static_cast<std::size_t>(s.dims[0]);
   ck.state.s.resize(n);
   ck.state.s_unwrapped.resize(n);
@@ -87,8 +109,13 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
     throw std::runtime_error(path.string() + ": /state/h: " + e.what());
   }
   ck.state.time = scalar("/state/time");
+  if (!std::isfinite(ck.state.time)) throw std::runtime_error(path.string() + ": /state/time: not finite");
   const auto counters = read_int_dataset(path, "/state/counters");
   if (counters.size() != 3) throw std::runtime_error(path.string() + ": /state/counters: expected 3 entries");
+  for (std::size_t c = 0; c < 3; ++c)
+    if (counters.data[c] < 0)
+      throw std::runtime_error(path.string() + ": /state/counters: entry " + std::to_string(c) + " = " +
+                               std::to_string(counters.data[c]) + " is negative (step, frames, series)");
   ck.state.step = static_cast<std::uint64_t>(counters.data[0]);
   ck.n_frames = counters.data[1];
   ck.n_series = counters.data[2];
@@ -97,6 +124,10 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
     if (static_cast<std::size_t>(sp.size()) != n)
       throw std::runtime_error(path.string() + ": /state/species: " + std::to_string(sp.size()) + " entries for " +
                                std::to_string(n) + " grains");
+    for (std::size_t i = 0; i < n; ++i)
+      if (sp.data[i] < 0 || sp.data[i] > std::numeric_limits<std::int32_t>::max())
+        throw std::runtime_error(path.string() + ": /state/species: entry " + std::to_string(i) + " = " +
+                                 std::to_string(sp.data[i]) + " is not a species index");
     ck.state.species.assign(sp.data.begin(), sp.data.end());
   }
   if (has_object(path, "/fire/velocity")) {
@@ -104,8 +135,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
     if (v.dims.size() != 1) throw std::runtime_error(path.string() + ": /fire/velocity: expected a 1-d dataset");
     ck.velocity = v.data;
   }
-  ck.options = nlohmann::json::parse(read_string_dataset(path, "/options"));
-  ck.extra = nlohmann::json::parse(read_string_dataset(path, "/extra"));
+  ck.options = json_dataset(path, "/options");
+  ck.extra = json_dataset(path, "/extra");
   return ck;
 }
 

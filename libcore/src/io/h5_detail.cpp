@@ -4,6 +4,7 @@
 #include <array>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 
 namespace creepkit::io::detail {
@@ -173,6 +174,31 @@ std::vector<hsize_t> dims(hid_t dset) {
   return d;
 }
 
+std::uint64_t read_limit_bytes(hid_t obj) {
+  constexpr std::uint64_t kDeflateRatio = 1032, kSlack = std::uint64_t{1} << 20;
+  H5Id f(H5Iget_file_id(obj));
+  hsize_t size = 0;
+  if (!f.valid() || H5Fget_filesize(f.get(), &size) < 0) return kSlack;
+  const std::uint64_t cap = std::numeric_limits<std::uint64_t>::max() / (2 * kDeflateRatio);
+  return kDeflateRatio * std::min<std::uint64_t>(size, cap) + kSlack;
+}
+
+std::size_t checked_values(hid_t obj, const std::vector<hsize_t>& dims, std::size_t elem_size, const std::string& where) {
+  const std::uint64_t limit = read_limit_bytes(obj);
+  const std::uint64_t max_values = limit / std::max<std::size_t>(elem_size, 1);
+  std::uint64_t n = 1;
+  for (hsize_t d : dims) {
+    const std::uint64_t x = std::max<hsize_t>(d, 1);
+    if (n > max_values / x) {
+      std::string shape;
+      for (hsize_t e : dims) shape += "[" + std::to_string(e) + "]";
+      fail(where + ": shape " + shape + " claims more data than the file can hold (corrupt file?)");
+    }
+    n *= x;
+  }
+  return static_cast<std::size_t>(n);
+}
+
 H5T_class_t type_class(hid_t dset) {
   H5Id t(checked(H5Dget_type(dset), "H5Dget_type"));
   return H5Tget_class(t.get());
@@ -222,37 +248,63 @@ void write_attr_fixed_strings(hid_t obj, const std::string& name, const std::vec
 
 bool has_attr(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }
 
+namespace {
+
+/// An attribute's simple dataspace: its dimensions (empty for a scalar); throws for a null dataspace.
+std::vector<hsize_t> attr_dims(hid_t attr, const std::string& name) {
+  H5Id s(checked(H5Aget_space(attr), "H5Aget_space " + name));
+  const int nd = H5Sget_simple_extent_ndims(s.get());
+  if (nd < 0 || H5Sget_simple_extent_type(s.get()) == H5S_NULL) fail("attribute " + name + " has no data");
+  std::vector<hsize_t> d(static_cast<std::size_t>(nd));
+  if (nd > 0) H5Sget_simple_extent_dims(s.get(), d.data(), nullptr);
+  return d;
+}
+
+/// Opens a numeric attribute holding exactly one value.
+H5Id open_scalar_number_attr(hid_t obj, const std::string& name) {
+  H5Id a(checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "H5Aopen " + name));
+  H5Id t(checked(H5Aget_type(a.get()), "H5Aget_type " + name));
+  const H5T_class_t c = H5Tget_class(t.get());
+  if (c != H5T_INTEGER && c != H5T_FLOAT) fail("attribute " + name + " is not a number");
+  const std::vector<hsize_t> d = attr_dims(a.get(), name);
+  for (hsize_t x : d)
+    if (x != 1) fail("attribute " + name + " holds more than one value");
+  return a;
+}
+
+}  // namespace
+
 std::string read_attr_string(hid_t obj, const std::string& name) {
   H5Id a(checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "H5Aopen " + name));
   H5Id ft(checked(H5Aget_type(a.get()), "H5Aget_type"));
   if (H5Tget_class(ft.get()) != H5T_STRING) fail("attribute " + name + " is not a string");
-  if (H5Tis_variable_str(ft.get()) > 0) {
+  H5Id s(checked(H5Aget_space(a.get()), "H5Aget_space"));
+  const bool vl = H5Tis_variable_str(ft.get()) > 0;
+  const std::size_t len = vl ? sizeof(char*) : H5Tget_size(ft.get());
+  const std::size_t n = checked_values(a.get(), attr_dims(a.get(), name), len, "attribute " + name);
+  if (vl) {
     H5Id mt = vl_string_type();
-    H5Id s(checked(H5Aget_space(a.get()), "H5Aget_space"));
-    const hssize_t n = H5Sget_simple_extent_npoints(s.get());
-    std::vector<char*> p(static_cast<std::size_t>(std::max<hssize_t>(n, 1)), nullptr);
+    std::vector<char*> p(n, nullptr);
     check(H5Aread(a.get(), mt.get(), p.data()), "H5Aread " + name);
     std::string out = p[0] ? p[0] : "";
     H5Dvlen_reclaim(mt.get(), s.get(), H5P_DEFAULT, p.data());
     return out;
   }
-  const std::size_t len = H5Tget_size(ft.get());
-  H5Id s(checked(H5Aget_space(a.get()), "H5Aget_space"));
-  const hssize_t n = H5Sget_simple_extent_npoints(s.get());
-  std::vector<char> buf(len * static_cast<std::size_t>(std::max<hssize_t>(n, 1)) + 1, '\0');
+  if (len == 0) fail("attribute " + name + " has a string type of size 0");
+  std::vector<char> buf(len * n + 1, '\0');
   check(H5Aread(a.get(), ft.get(), buf.data()), "H5Aread " + name);
   return std::string(buf.data(), strnlen(buf.data(), len));
 }
 
 std::int64_t read_attr_int(hid_t obj, const std::string& name) {
-  H5Id a(checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "H5Aopen " + name));
+  H5Id a = open_scalar_number_attr(obj, name);
   std::int64_t v = 0;
   check(H5Aread(a.get(), H5T_NATIVE_INT64, &v), "H5Aread " + name);
   return v;
 }
 
 double read_attr_double(hid_t obj, const std::string& name) {
-  H5Id a(checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "H5Aopen " + name));
+  H5Id a = open_scalar_number_attr(obj, name);
   double v = 0;
   check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v), "H5Aread " + name);
   return v;
@@ -353,6 +405,8 @@ std::string read_string_dataset(hid_t dset) {
     return out;
   }
   const std::size_t len = H5Tget_size(ft.get());
+  if (len == 0) fail("string dataset has a type of size 0");
+  checked_values(dset, {1}, len, "string dataset");
   std::vector<char> buf(len + 1, '\0');
   check(H5Dread(dset, ft.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "H5Dread string");
   return std::string(buf.data(), strnlen(buf.data(), len));

@@ -59,6 +59,15 @@ H5Id require_group(hid_t loc, const std::string& path);
 
 /// Dimensions of a dataset's dataspace.
 std::vector<hsize_t> dims(hid_t dset);
+/// Files are untrusted: a corrupt header may claim any extent. The most bytes a dataset or attribute of
+/// the file holding `obj` can hold when read is bounded by the file's size times deflate's largest ratio
+/// (1032:1), plus 1 MiB for small files and fill values: read_limit_bytes(obj).
+std::uint64_t read_limit_bytes(hid_t obj);
+/// Π max(dᵢ, 1) over `dims` (an empty leading dimension still counts its trailing ones, which size the
+/// per-row buffers). Throws std::runtime_error "<where>: ..." if the product overflows or the values,
+/// `elem_size` bytes each, exceed read_limit_bytes(obj).
+std::size_t checked_values(hid_t obj, const std::vector<hsize_t>& dims, std::size_t elem_size, const std::string& where);
+
 /// Dataset type class (H5T_INTEGER, H5T_FLOAT, H5T_STRING …) and size in bytes.
 H5T_class_t type_class(hid_t dset);
 std::size_t type_size(hid_t dset);
@@ -71,7 +80,8 @@ void write_attr(hid_t obj, const std::string& name, double value);
 /// Fixed-length NUL-terminated ASCII string array (H5MD box/boundary).
 void write_attr_fixed_strings(hid_t obj, const std::string& name, const std::vector<std::string>& value);
 bool has_attr(hid_t obj, const std::string& name);
-/// Reads a scalar string attribute, fixed or variable length. Throws std::runtime_error on failure.
+/// Reads a scalar string attribute, fixed or variable length; read_attr_int / read_attr_double a scalar
+/// numeric one (one value of integer or float class). Throw std::runtime_error naming the attribute.
 std::string read_attr_string(hid_t obj, const std::string& name);
 std::int64_t read_attr_int(hid_t obj, const std::string& name);
 double read_attr_double(hid_t obj, const std::string& name);

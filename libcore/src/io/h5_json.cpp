@@ -2,6 +2,10 @@
 
 #include "h5_detail.hpp"
 
+#include "creepkit/core/excerpt.hpp"
+
+#include <algorithm>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
@@ -62,17 +66,27 @@ json read_dataset(hid_t d, const std::string& where) {
   if (has_attr(d, "creepkit_type")) ktype = read_attr_string(d, "creepkit_type");
   const std::vector<hsize_t> shape = dims(d);
   hsize_t n = 1;
-  for (hsize_t s : shape) n *= s;
+  for (hsize_t s : shape) n *= s;  // cannot overflow: checked_values bounds Π max(s, 1) first
   const H5T_class_t cls = type_class(d);
   if (cls == H5T_STRING) {
     if (shape.empty()) {
       const std::string s = read_string_dataset(d);
-      if (ktype == "json") return json::parse(s);
+      if (ktype == "json") {
+        try {
+          return json::parse(s);
+        } catch (const json::parse_error& e) {
+          throw std::runtime_error(where + ": not JSON text: " + core::excerpt(e.what(), 200));
+        }
+      }
       return s;
     }
     H5Id ft(H5Dget_type(d));
+    const bool vl = H5Tis_variable_str(ft.get()) > 0;
+    const std::size_t len = vl ? sizeof(char*) : H5Tget_size(ft.get());
+    if (len == 0) throw std::runtime_error(where + ": string type of size 0");
+    checked_values(d, shape, len, where);
     json a = json::array();
-    if (H5Tis_variable_str(ft.get()) > 0) {
+    if (vl) {
       H5Id mt = vl_string_type();
       std::vector<char*> p(n, nullptr);
       if (H5Dread(d, mt.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
@@ -81,7 +95,6 @@ json read_dataset(hid_t d, const std::string& where) {
       H5Id sp(H5Dget_space(d));
       H5Dvlen_reclaim(mt.get(), sp.get(), H5P_DEFAULT, p.data());
     } else {
-      const std::size_t len = H5Tget_size(ft.get());
       std::vector<char> buf(len * n + 1, '\0');
       if (H5Dread(d, ft.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
         throw std::runtime_error(where + ": cannot read string array");
@@ -89,22 +102,26 @@ json read_dataset(hid_t d, const std::string& where) {
     }
     return a;
   }
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT) return json();  // compound, enum …: not parameters creepkit understands
+  checked_values(d, shape, 8, where);
+  if ((ktype == "bool" || ktype == "null") && n != 1)
+    throw std::runtime_error(where + ": a " + ktype + " parameter holds " + std::to_string(n) + " values, expected 1");
   std::vector<json> flat;
   flat.reserve(n);
   if (cls == H5T_INTEGER) {
-    std::vector<std::int64_t> v(n);
+    std::vector<std::int64_t> v(std::max<hsize_t>(n, 1));
     if (H5Dread(d, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
       throw std::runtime_error(where + ": cannot read integer parameter");
-    if (ktype == "bool") return v.at(0) != 0;
+    if (ktype == "bool") return v[0] != 0;
     if (ktype == "null") return nullptr;
-    for (auto x : v) flat.emplace_back(x);
-  } else if (cls == H5T_FLOAT) {
-    std::vector<double> v(n);
-    if (H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
-      throw std::runtime_error(where + ": cannot read float parameter");
+    v.resize(n);
     for (auto x : v) flat.emplace_back(x);
   } else {
-    return json();  // other types (compound, enum …) are not parameters creepkit understands
+    std::vector<double> v(std::max<hsize_t>(n, 1));
+    if (H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+      throw std::runtime_error(where + ": cannot read float parameter");
+    v.resize(n);
+    for (auto x : v) flat.emplace_back(x);
   }
   std::size_t pos = 0;
   return unflatten(shape, 0, flat.data(), pos);
@@ -112,6 +129,7 @@ json read_dataset(hid_t d, const std::string& where) {
 
 json read_attribute(hid_t obj, const std::string& name) {
   H5Id a(H5Aopen(obj, name.c_str(), H5P_DEFAULT));
+  if (!a.valid()) return json();
   H5Id t(H5Aget_type(a.get()));
   H5Id s(H5Aget_space(a.get()));
   const H5T_class_t cls = H5Tget_class(t.get());
@@ -122,18 +140,73 @@ json read_attribute(hid_t obj, const std::string& name) {
   return json();
 }
 
+// Entries of one group, read in HDF5's native (storage) order: libhdf5 1.10 builds a table sized from
+// the group's stored link count for any other order and frees every slot of it, filled or not, so a
+// corrupt count crashes it (docs/file-format.md). Order does not matter here: a JSON object is sorted.
+constexpr std::size_t kMaxEntries = 100000;
+constexpr int kMaxDepth = 32;
+
 struct IterData {
   std::vector<std::string> names;
+  bool too_many = false;
 };
 
-herr_t collect(hid_t, const char* name, const H5L_info_t*, void* op) {
-  static_cast<IterData*>(op)->names.emplace_back(name);
+herr_t collect(hid_t, const char* name, const H5L_info_t* info, void* op) {
+  auto* d = static_cast<IterData*>(op);
+  if (d->names.size() >= kMaxEntries) {
+    d->too_many = true;
+    return 1;  // stop
+  }
+  if (info->type == H5L_TYPE_HARD) d->names.emplace_back(name);  // soft and external links are not followed
   return 0;
 }
 
 herr_t collect_attr(hid_t, const char* name, const H5A_info_t*, void* op) {
-  static_cast<IterData*>(op)->names.emplace_back(name);
+  auto* d = static_cast<IterData*>(op);
+  if (d->names.size() >= kMaxEntries) {
+    d->too_many = true;
+    return 1;
+  }
+  d->names.emplace_back(name);
   return 0;
+}
+
+void check_iteration(herr_t rc, const IterData& d, const std::string& where, const char* what) {
+  if (rc < 0) throw std::runtime_error(where + ": cannot list the " + what + " (corrupt group?)");
+  if (d.too_many)
+    throw std::runtime_error(where + ": more than " + std::to_string(kMaxEntries) + " " + what + " (corrupt group?)");
+}
+
+json read_json_tree(hid_t group, const std::string& file, const std::string& where, int depth) {
+  if (depth > kMaxDepth)
+    throw std::runtime_error(file + ": " + where + ": groups nested deeper than " + std::to_string(kMaxDepth) +
+                             " (a link cycle?)");
+  json out = json::object();
+  IterData attrs;
+  hsize_t idx = 0;
+  check_iteration(H5Aiterate2(group, H5_INDEX_NAME, H5_ITER_NATIVE, &idx, collect_attr, &attrs), attrs,
+                  file + ": " + where, "attributes");
+  for (const auto& a : attrs.names) {
+    json v = read_attribute(group, a);
+    if (!v.is_null()) out[a] = v;
+  }
+  IterData links;
+  idx = 0;
+  check_iteration(H5Literate(group, H5_INDEX_NAME, H5_ITER_NATIVE, &idx, collect, &links), links,
+                  file + ": " + where, "links");
+  for (const auto& name : links.names) {
+    H5O_info_t info;
+    if (H5Oget_info_by_name(group, name.c_str(), &info, H5P_DEFAULT) < 0) continue;
+    const std::string path = where + "/" + core::excerpt(name);
+    if (info.type == H5O_TYPE_GROUP) {
+      H5Id g(H5Gopen2(group, name.c_str(), H5P_DEFAULT));
+      if (g.valid()) out[name] = read_json_tree(g.get(), file, path, depth + 1);
+    } else if (info.type == H5O_TYPE_DATASET) {
+      H5Id d(H5Dopen2(group, name.c_str(), H5P_DEFAULT));
+      if (d.valid()) out[name] = read_dataset(d.get(), file + ": " + path);
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -187,30 +260,7 @@ void write_json_group(hid_t group, const json& obj) {
 }
 
 json read_json_group(hid_t group, const std::string& file, const std::string& where) {
-  json out = json::object();
-  IterData attrs;
-  hsize_t idx = 0;
-  H5Aiterate2(group, H5_INDEX_NAME, H5_ITER_INC, &idx, collect_attr, &attrs);
-  for (const auto& a : attrs.names) {
-    json v = read_attribute(group, a);
-    if (!v.is_null()) out[a] = v;
-  }
-  IterData links;
-  idx = 0;
-  H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, &idx, collect, &links);
-  for (const auto& name : links.names) {
-    H5O_info_t info;
-    if (H5Oget_info_by_name(group, name.c_str(), &info, H5P_DEFAULT) < 0) continue;
-    const std::string path = where + "/" + name;
-    if (info.type == H5O_TYPE_GROUP) {
-      H5Id g(H5Gopen2(group, name.c_str(), H5P_DEFAULT));
-      out[name] = read_json_group(g.get(), file, path);
-    } else if (info.type == H5O_TYPE_DATASET) {
-      H5Id d(H5Dopen2(group, name.c_str(), H5P_DEFAULT));
-      out[name] = read_dataset(d.get(), file + ": " + path);
-    }
-  }
-  return out;
+  return read_json_tree(group, file, where, 0);
 }
 
 }  // namespace creepkit::io::detail

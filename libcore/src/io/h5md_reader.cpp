@@ -4,6 +4,8 @@
 #include "reader_factories.hpp"
 #include "trajectory_layout.hpp"
 
+#include "creepkit/core/excerpt.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -13,18 +15,25 @@ namespace creepkit::io::detail {
 
 namespace {
 
-std::vector<std::string> child_names(hid_t group) {
-  std::vector<std::string> out;
-  hsize_t n = 0;
-  H5Gget_num_objs(group, &n);
-  for (hsize_t k = 0; k < n; ++k) {
-    const ssize_t len = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
-    if (len < 0) continue;
-    std::string name(static_cast<std::size_t>(len), '\0');
-    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1, H5P_DEFAULT);
-    out.push_back(name);
-  }
-  return out;
+// The one group below /particles, by name: creepkit's "grains" or MDAnalysis's "trajectory" are opened
+// directly; another writer's name is the group's single link, looked up by index in native order (no
+// table built from the file's link count, docs/file-format.md).
+std::string particles_group(hid_t parts, const std::string& file) {
+  H5G_info_t info;
+  if (H5Gget_info(parts, &info) < 0) throw std::runtime_error(file + ": /particles: cannot read the group (corrupt file?)");
+  if (info.nlinks != 1)
+    throw std::runtime_error(file + ": /particles: " + std::to_string(info.nlinks) +
+                             " particle groups; creepkit reads files with exactly one");
+  for (const char* known : {"grains", "trajectory"})
+    if (H5Lexists(parts, known, H5P_DEFAULT) > 0) return known;
+  const ssize_t len = H5Lget_name_by_idx(parts, ".", H5_INDEX_NAME, H5_ITER_NATIVE, 0, nullptr, 0, H5P_DEFAULT);
+  if (len <= 0 || len > 255) throw std::runtime_error(file + ": /particles: cannot read the particle group's name");
+  std::string name(static_cast<std::size_t>(len), '\0');
+  if (H5Lget_name_by_idx(parts, ".", H5_INDEX_NAME, H5_ITER_NATIVE, 0, name.data(), name.size() + 1, H5P_DEFAULT) != len ||
+      core::excerpt(name, name.size()) != name || name.find('/') != std::string::npos || name == "." || name == "..")
+    throw std::runtime_error(file + ": /particles: particle group name '" + core::excerpt(name) +
+                             "' is not a plain printable name");
+  return name;
 }
 
 bool is_group(hid_t loc, const std::string& path) {
@@ -86,6 +95,7 @@ class H5mdReader final : public TrajectoryReader {
       }
       fail(p, "wrong shape " + shape_string(got) + ", expected " + want);
     }
+    checked_values(d.get(), got, sizeof(double), file_ + ": " + p);
     return d;
   }
   void read_row(hid_t d, hid_t type, void* buf, std::int64_t k, const std::string& p) const {
@@ -119,14 +129,7 @@ void H5mdReader::open() {
   if (!is_group(f, "/particles")) fail("/particles", "missing group (not an H5MD trajectory)");
   {
     H5Id parts = open_group(f, "/particles", file_);
-    const std::vector<std::string> names = child_names(parts.get());
-    if (names.size() != 1) {
-      std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      fail("/particles", std::to_string(names.size()) + " particle groups (" + list +
-                             "); creepkit reads files with exactly one");
-    }
-    g_ = "/particles/" + names[0];
+    g_ = "/particles/" + particles_group(parts.get(), file_);
   }
   const bool creepkit = exists(f, std::string(kFrames) + "/h");
   if (has_attr(f, "complete")) complete_ = read_attr_int(f, "complete") != 0;
@@ -139,7 +142,7 @@ void H5mdReader::open() {
   if (type_size(pos_.get()) < 8)
     warnings_.push_back(file_ + ": " + pv + " is float32 (~7 significant digits): creep displacements may be lost");
   if (has_attr(pos_.get(), "unit"))
-    warnings_.push_back(file_ + ": " + pv + " has unit '" + read_attr_string(pos_.get(), "unit") +
+    warnings_.push_back(file_ + ": " + pv + " has unit '" + core::excerpt(read_attr_string(pos_.get(), "unit")) +
                         "'; lengths are used as stored times length_scale = " + std::to_string(opt_.length_scale));
   std::vector<std::pair<std::string, hsize_t>> lengths{{pv, pd[0]}};
 
@@ -177,10 +180,10 @@ void H5mdReader::open() {
     if (type_class(d.get()) != H5T_FLOAT) fail(eg, "wrong dtype: expected a float type");
     double buf[9];
     if (ed == std::vector<hsize_t>{3}) {
-      H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+      if (H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) fail(eg, "cannot read");
       static_edges_ = Eigen::Vector3d(buf[0], buf[1], buf[2]).asDiagonal();
     } else if (ed == std::vector<hsize_t>{3, 3}) {
-      H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+      if (H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) fail(eg, "cannot read");
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) static_edges_(r, c) = buf[3 * r + c];
     } else {
@@ -203,7 +206,7 @@ void H5mdReader::open() {
     } else {
       H5Id d = checked(ig, H5T_INTEGER, {n});
       static_id_.resize(n);
-      H5Dread(d.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, static_id_.data());
+      if (H5Dread(d.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, static_id_.data()) < 0) fail(ig, "cannot read");
     }
   } else {
     static_id_.resize(n);
@@ -218,7 +221,7 @@ void H5mdReader::open() {
     } else {
       H5Id d = checked(im, H5T_INTEGER, {n, 3});
       static_image_.resize(3 * n);
-      H5Dread(d.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, static_image_.data());
+      if (H5Dread(d.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, static_image_.data()) < 0) fail(im, "cannot read");
     }
   }
   const std::string og = g_ + "/orientation/value";
@@ -417,10 +420,12 @@ core::Frame H5mdReader::read_frame(std::int64_t k) {
       if (!read_rows(c_force_.get(), H5T_NATIVE_DOUBLE, force.data(), s, m)) fail(c + "/force", "cannot read");
       std::vector<core::Contact> cs(static_cast<std::size_t>(nc));
       // Ids are strictly increasing here; when they are consecutive (1..N, 0..N-1) the index is id - id_0.
+      // Differences in unsigned arithmetic: ids are any int64 and id_max − id_min may exceed its range.
       const std::int64_t id0 = fr.id.front();
-      const bool dense = fr.id.back() - id0 == static_cast<std::int64_t>(n) - 1;
+      const auto offset = [&](std::int64_t the_id) { return static_cast<std::uint64_t>(the_id) - static_cast<std::uint64_t>(id0); };
+      const bool dense = offset(fr.id.back()) == n - 1;
       auto index_of = [&](std::int64_t the_id, std::size_t row) {
-        if (dense && the_id >= id0 && the_id - id0 < static_cast<std::int64_t>(n)) return the_id - id0;
+        if (dense && the_id >= id0 && offset(the_id) < n) return static_cast<std::int64_t>(offset(the_id));
         const auto it = std::lower_bound(fr.id.begin(), fr.id.end(), the_id);
         if (it == fr.id.end() || *it != the_id)
           fail(c + "/pairs", "row " + std::to_string(row) + ": id " + std::to_string(the_id) + " is not a grain of frame " + std::to_string(k));

@@ -1,5 +1,6 @@
 #include "creepkit/io/packing_file.hpp"
 
+#include "creepkit/core/excerpt.hpp"
 #include "creepkit/io/atomic_file.hpp"
 #include "creepkit/io/h5md_writer.hpp"
 #include "creepkit/io/trajectory_reader.hpp"
@@ -81,7 +82,7 @@ Packing read_packing(const std::filesystem::path& path, std::int64_t frame) {
     try {
       return core::make_shape(name, dp);
     } catch (const std::exception& e) {
-      throw std::runtime_error(where + "/shape/name = " + name + ": " + e.what());
+      throw std::runtime_error(where + "/shape/name = " + core::excerpt(name) + ": " + e.what());
     }
   }();
   if ((*params)["shape"].contains("vertices")) {
@@ -94,7 +95,7 @@ Packing read_packing(const std::filesystem::path& path, std::int64_t frame) {
         if (std::abs(v[k][c].get<double>() - shape.vertices()[k](c)) > 1e-12 * dp) same = false;
     }
     if (!same)
-      throw std::runtime_error(where + "/shape/vertices: do not match the '" + name + "' preset with d_p = " +
+      throw std::runtime_error(where + "/shape/vertices: do not match the '" + core::excerpt(name) + "' preset with d_p = " +
                                std::to_string(dp) + " (general polyhedra from files are not supported yet)");
   }
   p.model.shapes = {shape};

@@ -251,8 +251,10 @@ ResultDataset<T> read_numeric(const std::filesystem::path& file, const std::stri
   if (cls != H5T_INTEGER && cls != H5T_FLOAT)
     throw std::runtime_error(file.string() + ": " + dataset + ": wrong dtype (not a number)");
   ResultDataset<T> out;
+  const std::vector<hsize_t> dims = detail::dims(d.get());
+  detail::checked_values(d.get(), dims, sizeof(T), file.string() + ": " + dataset);  // bounds the product below
   std::size_t n = 1;
-  for (hsize_t x : detail::dims(d.get())) {
+  for (hsize_t x : dims) {
     out.dims.push_back(static_cast<std::int64_t>(x));
     n *= x;
   }
