@@ -153,9 +153,31 @@ H5Id open_group(hid_t loc, const std::string& path, const std::string& file) {
 
 H5Id open_dataset(hid_t loc, const std::string& path, const std::string& file) {
   if (!exists(loc, path)) fail(file + ": missing dataset " + path);
-  const hid_t d = H5Dopen2(loc, path.c_str(), H5P_DEFAULT);
-  if (d < 0) fail(file + ": " + path + " is not a dataset");
-  return H5Id(d);
+  H5Id d(H5Dopen2(loc, path.c_str(), H5P_DEFAULT));
+  if (!d.valid()) fail(file + ": " + path + " is not a dataset");
+  check_storage(d.get(), file + ": " + path);
+  return d;
+}
+
+void check_storage(hid_t dset, const std::string& where) {
+  H5Id dcpl(H5Dget_create_plist(dset));
+  H5Id type(H5Dget_type(dset));
+  H5Id space(H5Dget_space(dset));
+  if (!dcpl.valid() || !type.valid() || !space.valid()) fail(where + ": cannot read the dataset's layout (corrupt file?)");
+  const H5D_layout_t layout = H5Pget_layout(dcpl.get());
+  if (layout != H5D_COMPACT && layout != H5D_CONTIGUOUS) return;  // chunked: filters may shrink the storage
+  const H5T_class_t cls = H5Tget_class(type.get());
+  if (cls == H5T_VLEN || H5Tis_variable_str(type.get()) > 0) return;  // stored as heap references, not values
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  const std::size_t size = H5Tget_size(type.get());
+  const hsize_t stored = H5Dget_storage_size(dset);
+  if (n < 0 || size == 0) fail(where + ": dataspace or type unreadable (corrupt file?)");
+  const std::uint64_t values = static_cast<std::uint64_t>(n);
+  const bool overflow = values > std::numeric_limits<std::uint64_t>::max() / size;
+  const bool unwritten = layout == H5D_CONTIGUOUS && stored == 0;  // never written: reads the fill value
+  if (overflow || (!unwritten && stored != values * size))
+    fail(where + ": stores " + std::to_string(stored) + " bytes for " + std::to_string(values) + " values of " +
+         std::to_string(size) + " bytes (corrupt file?)");
 }
 
 H5Id require_group(hid_t loc, const std::string& path) {
@@ -191,7 +213,11 @@ std::size_t checked_values(hid_t obj, const std::vector<hsize_t>& dims, std::siz
     const std::uint64_t x = std::max<hsize_t>(d, 1);
     if (n > max_values / x) {
       std::string shape;
-      for (hsize_t e : dims) shape += "[" + std::to_string(e) + "]";
+      for (hsize_t e : dims) {
+        shape += '[';
+        shape += std::to_string(e);
+        shape += ']';
+      }
       fail(where + ": shape " + shape + " claims more data than the file can hold (corrupt file?)");
     }
     n *= x;

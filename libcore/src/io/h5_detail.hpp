@@ -53,7 +53,13 @@ H5Id create_file(const std::filesystem::path& path);
 bool exists(hid_t loc, const std::string& path);
 /// Opens a group / dataset; throws std::runtime_error "<file>: missing group|dataset <path>".
 H5Id open_group(hid_t loc, const std::string& path, const std::string& file);
+/// open_dataset also checks the storage (check_storage).
 H5Id open_dataset(hid_t loc, const std::string& path, const std::string& file);
+/// A compact or contiguous dataset of fixed-size values must store exactly n_values × type size bytes
+/// (a contiguous one may store none: never written, read as the fill value); libhdf5 1.10 copies out of
+/// bounds when a corrupt layout says otherwise. Chunked datasets are not checked here (filters change
+/// the stored size). Throws std::runtime_error "<where>: ...".
+void check_storage(hid_t dset, const std::string& where);
 /// Creates the group path below loc, with intermediate groups; opens it if it exists.
 H5Id require_group(hid_t loc, const std::string& path);
 

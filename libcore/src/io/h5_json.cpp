@@ -203,7 +203,9 @@ json read_json_tree(hid_t group, const std::string& file, const std::string& whe
       if (g.valid()) out[name] = read_json_tree(g.get(), file, path, depth + 1);
     } else if (info.type == H5O_TYPE_DATASET) {
       H5Id d(H5Dopen2(group, name.c_str(), H5P_DEFAULT));
-      if (d.valid()) out[name] = read_dataset(d.get(), file + ": " + path);
+      if (!d.valid()) continue;
+      check_storage(d.get(), file + ": " + path);
+      out[name] = read_dataset(d.get(), file + ": " + path);
     }
   }
   return out;
