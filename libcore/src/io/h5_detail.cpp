@@ -1,5 +1,7 @@
 #include "h5_detail.hpp"
 
+#include "h5_vlen_check.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstring>
@@ -423,6 +425,7 @@ std::string read_string_dataset(hid_t dset) {
   H5Id s(checked(H5Dget_space(dset), "H5Dget_space"));
   if (H5Sget_simple_extent_npoints(s.get()) != 1) fail("string dataset is not scalar");
   if (H5Tis_variable_str(ft.get()) > 0) {
+    check_vl_strings(dset, 1, "string dataset");
     H5Id mt = vl_string_type();
     char* p = nullptr;
     check(H5Dread(dset, mt.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "H5Dread string");

@@ -1,6 +1,7 @@
 #include "h5_json.hpp"
 
 #include "h5_detail.hpp"
+#include "h5_vlen_check.hpp"
 
 #include "creepkit/core/excerpt.hpp"
 
@@ -70,7 +71,12 @@ json read_dataset(hid_t d, const std::string& where) {
   const H5T_class_t cls = type_class(d);
   if (cls == H5T_STRING) {
     if (shape.empty()) {
-      const std::string s = read_string_dataset(d);
+      std::string s;
+      try {
+        s = read_string_dataset(d);
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(where + ": " + e.what());
+      }
       if (ktype == "json") {
         try {
           return json::parse(s);
@@ -87,6 +93,7 @@ json read_dataset(hid_t d, const std::string& where) {
     checked_values(d, shape, len, where);
     json a = json::array();
     if (vl) {
+      check_vl_strings(d, n, where);
       H5Id mt = vl_string_type();
       std::vector<char*> p(n, nullptr);
       if (H5Dread(d, mt.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
