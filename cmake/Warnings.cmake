@@ -31,3 +31,18 @@ if(CREEPKIT_SANITIZE)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+if(CREEPKIT_FUZZ)
+  # The fuzzing build (make fuzz, docs/fuzzing.md): every object carries libFuzzer's coverage hooks and the
+  # same sanitizers as CREEPKIT_SANITIZE (the same UBSan checks, for the same reasons); the fuzz programs
+  # alone link libFuzzer's main (tests/fuzz/CMakeLists.txt).
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CREEPKIT_FUZZ needs Clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  if(CREEPKIT_SANITIZE)
+    message(FATAL_ERROR "CREEPKIT_FUZZ already builds with ASan + UBSan: leave CREEPKIT_SANITIZE off")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=null,alignment -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
