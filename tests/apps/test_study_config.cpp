@@ -293,3 +293,13 @@ TEST(StudyConfig, ShippedStudyFilesParseAndPaperIniIsThePapersStudy) {
     if (x.n == 512) lowest = std::min(lowest, x.pressure);
   EXPECT_LE(lowest, 1e-6);
 }
+
+TEST(StudyConfig, BinaryOrLongValuesAreQuotedOnOneLine) {
+  const fs::path d = creepkit::test::fresh_dir("study", "binary");
+  const fs::path a = write_file(d / "a.ini", group_text(std::string("duration = 5\x01\x7f") + std::string(200, 'x') + "\n"));
+  const std::string m = error_of(a);
+  EXPECT_THAT(m, HasSubstr("[g1] duration = 5\\x01\\x7fxxx"));
+  EXPECT_THAT(m, HasSubstr("...: '5\\x01\\x7fxxx"));
+  EXPECT_EQ(m.find('\x01'), std::string::npos);
+  EXPECT_LT(m.size(), a.string().size() + 400);
+}

@@ -1,0 +1,86 @@
+// Inputs that once broke a reader (found by fuzzing, tests/fuzz/, or reported): each is rejected with one
+// printable line naming the file, where a crash, undefined behaviour or a raw binary echo was before.
+#include "creepkit/io/packing_file.hpp"
+#include "creepkit/io/trajectory_reader.hpp"
+#include "io_test_util.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace ck = creepkit;
+using ck::test::temp_path;
+using testing::HasSubstr;
+
+namespace {
+
+const std::string kCorpus = std::string(CREEPKIT_TEST_DATA_DIR) + "/../fuzz/corpus/";
+
+/// The error of opening `path` and reading every frame, checked to be one printable line; "" if none.
+std::string error_of(const std::filesystem::path& path) {
+  try {
+    auto r = ck::io::open_trajectory(path);
+    for (std::int64_t k = 0; k < r->n_frames(); ++k) r->read_frame(k);
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    for (char c : m) EXPECT_TRUE(c >= 0x20 && c <= 0x7e) << "printable: " << m;
+    return m;
+  }
+  return "";
+}
+
+std::filesystem::path write_text(const std::string& name, const std::string& text) {
+  const auto p = temp_path(name);
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+std::string frame(long step, const std::string& cols, const std::vector<std::string>& atoms) {
+  std::ostringstream s;
+  s << "ITEM: TIMESTEP\n" << step << "\nITEM: NUMBER OF ATOMS\n" << atoms.size()
+    << "\nITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 10\nITEM: ATOMS " << cols << "\n";
+  for (const auto& a : atoms) s << a << "\n";
+  return s.str();
+}
+
+}  // namespace
+
+TEST(UntrustedLammps, HugeWrappedCoordinateIsRejectedBeforeTheImageCast) {
+  // Wrapped positions without image counters are unwrapped by minimum image; -1e308 gave an image shift
+  // of ~1e307 box lengths, which was converted to int (undefined behaviour).
+  const std::vector<std::string> a = {"1 1 2 3", "2 4 5 6"}, b = {"1 -1e308 2 3", "2 4 5 6"};
+  const auto p = write_text("huge.dump", frame(0, "id x y z", a) + frame(5, "id x y z", b));
+  const std::string m = error_of(p);
+  EXPECT_THAT(m, HasSubstr(p.string() + ": line 21: grain id 1 jumped"));
+  EXPECT_THAT(m, HasSubstr("outside any image of the box"));
+}
+
+TEST(UntrustedLammps, ScaledCoordinateOverflowingToInfinityIsRejected) {
+  const auto p = write_text("overflow.dump", frame(0, "id xs ys zs", {"1 1e308 0.5 0.5"}));
+  EXPECT_THAT(error_of(p), HasSubstr(p.string() + ": line 10: position overflows to a non-finite value"));
+}
+
+TEST(UntrustedLammps, BinaryLineIsQuotedCutAndEscaped) {
+  std::string text = "ITEM: TIMESTEP\n\x01\x02zz\rq\x0b";
+  text.append(300, '\x7f');
+  text += '\n';
+  const auto p = write_text("binary.dump", text);
+  const std::string m = error_of(p);
+  EXPECT_THAT(m, HasSubstr(p.string() + ": line 2: TIMESTEP '\\x01\\x02zz\\rq\\x0b\\x7f"));
+  EXPECT_THAT(m, HasSubstr("...' is not an integer"));
+  EXPECT_LT(m.size(), p.string().size() + 400);
+}
+
+TEST(UntrustedPacking, CorruptParametersLinkIsAnErrorNotACrash) {
+  // A real packing with one byte of a /parameters link message changed: libhdf5 1.10 crashed in free()
+  // under H5G__dense_iterate when the group was listed in name order.
+  const std::string p = kCorpus + "packing/regression_parameters_corrupt_link.h5";
+  try {
+    ck::io::read_packing(p);
+    FAIL() << "the corrupt packing was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(p + ": /parameters"));
+  }
+}
