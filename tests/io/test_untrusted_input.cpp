@@ -1,5 +1,6 @@
 // Inputs that once broke a reader (found by fuzzing, tests/fuzz/, or reported): each is rejected with one
 // printable line naming the file, where a crash, undefined behaviour or a raw binary echo was before.
+#include "creepkit/io/checkpoint.hpp"
 #include "creepkit/io/packing_file.hpp"
 #include "creepkit/io/trajectory_reader.hpp"
 #include "io_test_util.hpp"
@@ -83,4 +84,34 @@ TEST(UntrustedPacking, CorruptParametersLinkIsAnErrorNotACrash) {
   } catch (const std::runtime_error& e) {
     EXPECT_THAT(e.what(), HasSubstr(p + ": /parameters"));
   }
+}
+
+TEST(UntrustedPacking, CorruptGlobalHeapObjectOfAStringIsAnErrorNotAnOutOfBoundsCopy) {
+  // A packing whose /parameters strings point into a corrupt global heap collection: libhdf5 1.10 copied
+  // the object size the collection claims (H5HG_read), out of bounds.
+  const std::string p = kCorpus + "packing/regression_global_heap_object_size.h5";
+  try {
+    ck::io::read_packing(p);
+    FAIL() << "the corrupt packing was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(p + ": /parameters/"));
+    EXPECT_THAT(e.what(), HasSubstr("corrupt global heap object"));
+  }
+}
+
+TEST(UntrustedCheckpoint, CorruptGlobalHeapObjectOfTheOptionsIsAnError) {
+  const std::string p = kCorpus + "checkpoint/regression_global_heap_object_size.ckpt";
+  try {
+    ck::io::read_checkpoint(p);
+    FAIL() << "the corrupt checkpoint was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(p + ": "));
+    EXPECT_THAT(e.what(), HasSubstr("corrupt global heap object"));
+  }
+}
+
+TEST(UntrustedPacking, IntactPackingStillReads) {
+  const ck::io::Packing pk = ck::io::read_packing(kCorpus + "packing/oct_n64_p1e-3_s3.h5");
+  EXPECT_EQ(pk.state.size(), 64u);
+  EXPECT_EQ(pk.parameters.at("shape").at("name"), "octahedron");
 }
