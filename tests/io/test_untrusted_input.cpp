@@ -115,3 +115,16 @@ TEST(UntrustedPacking, IntactPackingStillReads) {
   EXPECT_EQ(pk.state.size(), 64u);
   EXPECT_EQ(pk.parameters.at("shape").at("name"), "octahedron");
 }
+
+TEST(UntrustedPacking, CorruptStringLengthIsAnErrorNotA2GbAllocation) {
+  // A /parameters string whose stored length says 2^31 bytes: libhdf5 1.10 allocated that much before
+  // copying the (small) heap object.
+  const std::string p = kCorpus + "packing/regression_string_length_2gb.h5";
+  try {
+    ck::io::read_packing(p);
+    FAIL() << "the corrupt packing was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(p + ": /parameters/"));
+    EXPECT_THAT(e.what(), HasSubstr("corrupt global heap object"));
+  }
+}

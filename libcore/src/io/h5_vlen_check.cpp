@@ -93,7 +93,9 @@ void check_vl_strings(hid_t dset, std::size_t n_elements, const std::string& whe
     auto it = parsed.find(addr);
     if (it == parsed.end()) it = parsed.emplace(addr, collection_objects(f, addr)).first;
     const auto obj = it->second.find(idx);
-    if (it->second.empty() || idx == 0 || obj == it->second.end() || obj->second > length)
+    // libhdf5 allocates `length` bytes, then copies the object: both must agree (they do for any string
+    // libhdf5 wrote), which also bounds the allocation by the collection, so by the file.
+    if (it->second.empty() || idx == 0 || obj == it->second.end() || obj->second != length)
       throw std::runtime_error(where + ": string " + std::to_string(k) + " points to a corrupt global heap object");
   }
 }

@@ -5,7 +5,8 @@
 // corrupt global heap made it copy out of bounds. check_vl_strings parses the collections the elements
 // point to (docs/file-format.md, HDF5 File Format Specification III.E "Global Heap") the way libhdf5
 // does and requires: a "GCOL" collection inside the file, every object of it inside the collection, the
-// element's object present, and its size at most the element's length.
+// element's object present, and its size equal to the element's length (libhdf5 allocates the length,
+// unbounded: a corrupt length of 2^31 made it allocate 2 GB for one string).
 #include <hdf5.h>
 
 #include <cstddef>
