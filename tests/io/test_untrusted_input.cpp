@@ -128,3 +128,16 @@ TEST(UntrustedPacking, CorruptStringLengthIsAnErrorNotA2GbAllocation) {
     EXPECT_THAT(e.what(), HasSubstr("corrupt global heap object"));
   }
 }
+
+TEST(UntrustedPacking, ChunkClaimingMoreThanTheFileIsAnErrorNotA4GbAllocation) {
+  // A packing whose chunk index says one chunk of position/step or time stores 4 GB: libhdf5 1.10 allocated the
+  // claimed size before reading it.
+  const std::string p = kCorpus + "packing/regression_chunk_4gb.h5";
+  try {
+    ck::io::read_packing(p);
+    FAIL() << "the corrupt packing was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr(p + ": /particles/grains/position/"));
+    EXPECT_THAT(e.what(), HasSubstr(": cannot read"));
+  }
+}

@@ -167,7 +167,15 @@ void check_storage(hid_t dset, const std::string& where) {
   H5Id space(H5Dget_space(dset));
   if (!dcpl.valid() || !type.valid() || !space.valid()) fail(where + ": cannot read the dataset's layout (corrupt file?)");
   const H5D_layout_t layout = H5Pget_layout(dcpl.get());
-  if (layout != H5D_COMPACT && layout != H5D_CONTIGUOUS) return;  // chunked: filters may shrink the storage
+  if (layout == H5D_CHUNKED) {  // libhdf5 allocates one whole chunk per read: its size is bounded like any read
+    std::vector<hsize_t> chunk(H5S_MAX_RANK);
+    const int rank = H5Pget_chunk(dcpl.get(), H5S_MAX_RANK, chunk.data());
+    if (rank < 1) fail(where + ": cannot read the dataset's chunk shape (corrupt file?)");
+    chunk.resize(static_cast<std::size_t>(rank));
+    checked_values(dset, chunk, std::max<std::size_t>(H5Tget_size(type.get()), 1), where + ": chunk");
+    return;  // the stored size of a chunked dataset is not checked: filters change it
+  }
+  if (layout != H5D_COMPACT && layout != H5D_CONTIGUOUS) return;
   const H5T_class_t cls = H5Tget_class(type.get());
   if (cls == H5T_VLEN || H5Tis_variable_str(type.get()) > 0) return;  // stored as heap references, not values
   const hssize_t n = H5Sget_simple_extent_npoints(space.get());
@@ -376,6 +384,47 @@ void write_rows(hid_t dset, hid_t memtype, const void* buf, hsize_t start, hsize
   check(H5Dwrite(dset, memtype, ms.get(), fs.get(), H5P_DEFAULT, buf), "H5Dwrite");
 }
 
+bool chunks_fit(hid_t dset, hsize_t first_row, hsize_t n_rows) {
+  H5Id dcpl(H5Dget_create_plist(dset));
+  if (!dcpl.valid()) return false;
+  if (H5Pget_layout(dcpl.get()) != H5D_CHUNKED || n_rows == 0) return true;
+  const std::vector<hsize_t> d = dims(dset);
+  std::vector<hsize_t> chunk(d.size(), 1);
+  if (d.empty() || H5Pget_chunk(dcpl.get(), static_cast<int>(d.size()), chunk.data()) != static_cast<int>(d.size())) return false;
+  for (hsize_t c : chunk)
+    if (c == 0) return false;
+  H5Id file(H5Iget_file_id(dset));
+  hsize_t file_bytes = 0;
+  if (!file.valid() || H5Fget_filesize(file.get(), &file_bytes) < 0) return false;
+  // Every chunk the rows touch: first index along the rows, every index along the trailing dimensions.
+  std::vector<hsize_t> at(d.size(), 0), first(d.size(), 0), last(d.size(), 0);
+  first[0] = first_row / chunk[0];
+  last[0] = (first_row + n_rows - 1) / chunk[0];
+  for (std::size_t a = 1; a < d.size(); ++a) last[a] = d[a] ? (d[a] - 1) / chunk[a] : 0;
+  at = first;
+  for (std::size_t visited = 0; visited < (std::size_t{1} << 20); ++visited) {
+    std::vector<hsize_t> offset(d.size());
+    for (std::size_t a = 0; a < d.size(); ++a) offset[a] = at[a] * chunk[a];
+    hsize_t stored = 0;
+    if (H5Dget_chunk_storage_size(dset, offset.data(), &stored) >= 0 && stored > file_bytes) return false;
+    std::size_t a = d.size();
+    while (a-- > 0) {
+      if (at[a] < last[a]) {
+        ++at[a];
+        break;
+      }
+      at[a] = first[a];
+    }
+    if (a == static_cast<std::size_t>(-1)) return true;
+  }
+  return true;  // more than 2^20 chunks per read: the rest is left to libhdf5
+}
+
+bool all_chunks_fit(hid_t dset) {
+  const std::vector<hsize_t> d = dims(dset);
+  return d.empty() || chunks_fit(dset, 0, d[0]);
+}
+
 bool read_rows(hid_t dset, hid_t memtype, void* buf, hsize_t start, hsize_t n_rows) {
   std::vector<hsize_t> d = dims(dset);
   if (d.empty()) {  // scalar dataset
@@ -383,6 +432,7 @@ bool read_rows(hid_t dset, hid_t memtype, void* buf, hsize_t start, hsize_t n_ro
   }
   if (start + n_rows > d[0]) return false;
   if (n_rows == 0) return true;
+  if (!chunks_fit(dset, start, n_rows)) return false;
   H5Id fs(H5Dget_space(dset));
   if (!fs.valid()) return false;
   std::vector<hsize_t> off(d.size(), 0), cnt = d;

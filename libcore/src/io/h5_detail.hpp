@@ -57,8 +57,9 @@ H5Id open_group(hid_t loc, const std::string& path, const std::string& file);
 H5Id open_dataset(hid_t loc, const std::string& path, const std::string& file);
 /// A compact or contiguous dataset of fixed-size values must store exactly n_values × type size bytes
 /// (a contiguous one may store none: never written, read as the fill value); libhdf5 1.10 copies out of
-/// bounds when a corrupt layout says otherwise. Chunked datasets are not checked here (filters change
-/// the stored size). Throws std::runtime_error "<where>: ...".
+/// bounds when a corrupt layout says otherwise. A chunked dataset's stored size is not checked (filters
+/// change it), but its chunk shape is bounded like any read (checked_values): libhdf5 allocates one whole
+/// chunk per read, 4 GB for a corrupt chunk shape. Throws std::runtime_error "<where>: ...".
 void check_storage(hid_t dset, const std::string& where);
 /// Creates the group path below loc, with intermediate groups; opens it if it exists.
 H5Id require_group(hid_t loc, const std::string& path);
@@ -98,7 +99,14 @@ H5Id create_appendable(hid_t loc, const std::string& name, hid_t type, const std
                        hsize_t chunk_rows, int deflate);
 /// Writes `n_rows` rows at row `start` (extending the dataset to at least start + n_rows).
 void write_rows(hid_t dset, hid_t memtype, const void* buf, hsize_t start, hsize_t n_rows);
-/// Reads `n_rows` rows starting at row `start` into buf (caller sizes it). Returns false on HDF5 failure.
+/// False if a chunk that rows [first_row, first_row + n_rows) touch claims to store more bytes than the
+/// whole file: libhdf5 allocates a chunk's stored size, as its index says, before reading it (4 GB for
+/// a corrupt index entry). True for unchunked datasets.
+bool chunks_fit(hid_t dset, hsize_t first_row, hsize_t n_rows);
+/// chunks_fit over every row (a whole-dataset read).
+bool all_chunks_fit(hid_t dset);
+/// Reads `n_rows` rows starting at row `start` into buf (caller sizes it). Returns false on HDF5 failure
+/// or a corrupt chunk (chunks_fit).
 bool read_rows(hid_t dset, hid_t memtype, void* buf, hsize_t start, hsize_t n_rows);
 /// Sets the first dimension to n_rows.
 void set_rows(hid_t dset, hsize_t n_rows);

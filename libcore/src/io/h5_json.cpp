@@ -111,6 +111,7 @@ json read_dataset(hid_t d, const std::string& where) {
   }
   if (cls != H5T_INTEGER && cls != H5T_FLOAT) return json();  // compound, enum …: not parameters creepkit understands
   checked_values(d, shape, 8, where);
+  if (!all_chunks_fit(d)) throw std::runtime_error(where + ": a chunk claims more bytes than the file holds (corrupt file?)");
   if ((ktype == "bool" || ktype == "null") && n != 1)
     throw std::runtime_error(where + ": a " + ktype + " parameter holds " + std::to_string(n) + " values, expected 1");
   std::vector<json> flat;

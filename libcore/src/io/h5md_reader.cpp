@@ -206,7 +206,7 @@ void H5mdReader::open() {
     } else {
       H5Id d = checked(ig, H5T_INTEGER, {n});
       static_id_.resize(n);
-      if (H5Dread(d.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, static_id_.data()) < 0) fail(ig, "cannot read");
+      if (!all_chunks_fit(d.get()) || H5Dread(d.get(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, static_id_.data()) < 0) fail(ig, "cannot read");
     }
   } else {
     static_id_.resize(n);
@@ -221,7 +221,7 @@ void H5mdReader::open() {
     } else {
       H5Id d = checked(im, H5T_INTEGER, {n, 3});
       static_image_.resize(3 * n);
-      if (H5Dread(d.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, static_image_.data()) < 0) fail(im, "cannot read");
+      if (!all_chunks_fit(d.get()) || H5Dread(d.get(), H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, static_image_.data()) < 0) fail(im, "cannot read");
     }
   }
   const std::string og = g_ + "/orientation/value";

@@ -253,6 +253,8 @@ ResultDataset<T> read_numeric(const std::filesystem::path& file, const std::stri
   ResultDataset<T> out;
   const std::vector<hsize_t> dims = detail::dims(d.get());
   detail::checked_values(d.get(), dims, sizeof(T), file.string() + ": " + dataset);  // bounds the product below
+  if (!detail::all_chunks_fit(d.get()))
+    throw std::runtime_error(file.string() + ": " + dataset + ": a chunk claims more bytes than the file holds (corrupt file?)");
   std::size_t n = 1;
   for (hsize_t x : dims) {
     out.dims.push_back(static_cast<std::int64_t>(x));
