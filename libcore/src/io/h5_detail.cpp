@@ -1,9 +1,12 @@
 #include "h5_detail.hpp"
 
+#include "h5_vlen_check.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 
 namespace creepkit::io::detail {
@@ -152,9 +155,39 @@ H5Id open_group(hid_t loc, const std::string& path, const std::string& file) {
 
 H5Id open_dataset(hid_t loc, const std::string& path, const std::string& file) {
   if (!exists(loc, path)) fail(file + ": missing dataset " + path);
-  const hid_t d = H5Dopen2(loc, path.c_str(), H5P_DEFAULT);
-  if (d < 0) fail(file + ": " + path + " is not a dataset");
-  return H5Id(d);
+  H5Id d(H5Dopen2(loc, path.c_str(), H5P_DEFAULT));
+  if (!d.valid()) fail(file + ": " + path + " is not a dataset");
+  check_storage(d.get(), file + ": " + path);
+  return d;
+}
+
+void check_storage(hid_t dset, const std::string& where) {
+  H5Id dcpl(H5Dget_create_plist(dset));
+  H5Id type(H5Dget_type(dset));
+  H5Id space(H5Dget_space(dset));
+  if (!dcpl.valid() || !type.valid() || !space.valid()) fail(where + ": cannot read the dataset's layout (corrupt file?)");
+  const H5D_layout_t layout = H5Pget_layout(dcpl.get());
+  if (layout == H5D_CHUNKED) {  // libhdf5 allocates one whole chunk per read: its size is bounded like any read
+    std::vector<hsize_t> chunk(H5S_MAX_RANK);
+    const int rank = H5Pget_chunk(dcpl.get(), H5S_MAX_RANK, chunk.data());
+    if (rank < 1) fail(where + ": cannot read the dataset's chunk shape (corrupt file?)");
+    chunk.resize(static_cast<std::size_t>(rank));
+    checked_values(dset, chunk, std::max<std::size_t>(H5Tget_size(type.get()), 1), where + ": chunk");
+    return;  // the stored size of a chunked dataset is not checked: filters change it
+  }
+  if (layout != H5D_COMPACT && layout != H5D_CONTIGUOUS) return;
+  const H5T_class_t cls = H5Tget_class(type.get());
+  if (cls == H5T_VLEN || H5Tis_variable_str(type.get()) > 0) return;  // stored as heap references, not values
+  const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  const std::size_t size = H5Tget_size(type.get());
+  const hsize_t stored = H5Dget_storage_size(dset);
+  if (n < 0 || size == 0) fail(where + ": dataspace or type unreadable (corrupt file?)");
+  const std::uint64_t values = static_cast<std::uint64_t>(n);
+  const bool overflow = values > std::numeric_limits<std::uint64_t>::max() / size;
+  const bool unwritten = layout == H5D_CONTIGUOUS && stored == 0;  // never written: reads the fill value
+  if (overflow || (!unwritten && stored != values * size))
+    fail(where + ": stores " + std::to_string(stored) + " bytes for " + std::to_string(values) + " values of " +
+         std::to_string(size) + " bytes (corrupt file?)");
 }
 
 H5Id require_group(hid_t loc, const std::string& path) {
@@ -171,6 +204,35 @@ std::vector<hsize_t> dims(hid_t dset) {
   std::vector<hsize_t> d(static_cast<std::size_t>(nd));
   if (nd > 0) H5Sget_simple_extent_dims(s.get(), d.data(), nullptr);
   return d;
+}
+
+std::uint64_t read_limit_bytes(hid_t obj) {
+  constexpr std::uint64_t kDeflateRatio = 1032, kSlack = std::uint64_t{1} << 20;
+  H5Id f(H5Iget_file_id(obj));
+  hsize_t size = 0;
+  if (!f.valid() || H5Fget_filesize(f.get(), &size) < 0) return kSlack;
+  const std::uint64_t cap = std::numeric_limits<std::uint64_t>::max() / (2 * kDeflateRatio);
+  return kDeflateRatio * std::min<std::uint64_t>(size, cap) + kSlack;
+}
+
+std::size_t checked_values(hid_t obj, const std::vector<hsize_t>& dims, std::size_t elem_size, const std::string& where) {
+  const std::uint64_t limit = read_limit_bytes(obj);
+  const std::uint64_t max_values = limit / std::max<std::size_t>(elem_size, 1);
+  std::uint64_t n = 1;
+  for (hsize_t d : dims) {
+    const std::uint64_t x = std::max<hsize_t>(d, 1);
+    if (n > max_values / x) {
+      std::string shape;
+      for (hsize_t e : dims) {
+        shape += '[';
+        shape += std::to_string(e);
+        shape += ']';
+      }
+      fail(where + ": shape " + shape + " claims more data than the file can hold (corrupt file?)");
+    }
+    n *= x;
+  }
+  return static_cast<std::size_t>(n);
 }
 
 H5T_class_t type_class(hid_t dset) {
@@ -222,37 +284,63 @@ void write_attr_fixed_strings(hid_t obj, const std::string& name, const std::vec
 
 bool has_attr(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }
 
+namespace {
+
+/// An attribute's simple dataspace: its dimensions (empty for a scalar); throws for a null dataspace.
+std::vector<hsize_t> attr_dims(hid_t attr, const std::string& name) {
+  H5Id s(checked(H5Aget_space(attr), "H5Aget_space " + name));
+  const int nd = H5Sget_simple_extent_ndims(s.get());
+  if (nd < 0 || H5Sget_simple_extent_type(s.get()) == H5S_NULL) fail("attribute " + name + " has no data");
+  std::vector<hsize_t> d(static_cast<std::size_t>(nd));
+  if (nd > 0) H5Sget_simple_extent_dims(s.get(), d.data(), nullptr);
+  return d;
+}
+
+/// Opens a numeric attribute holding exactly one value.
+H5Id open_scalar_number_attr(hid_t obj, const std::string& name) {
+  H5Id a(checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "H5Aopen " + name));
+  H5Id t(checked(H5Aget_type(a.get()), "H5Aget_type " + name));
+  const H5T_class_t c = H5Tget_class(t.get());
+  if (c != H5T_INTEGER && c != H5T_FLOAT) fail("attribute " + name + " is not a number");
+  const std::vector<hsize_t> d = attr_dims(a.get(), name);
+  for (hsize_t x : d)
+    if (x != 1) fail("attribute " + name + " holds more than one value");
+  return a;
+}
+
+}  // namespace
+
 std::string read_attr_string(hid_t obj, const std::string& name) {
   H5Id a(checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "H5Aopen " + name));
   H5Id ft(checked(H5Aget_type(a.get()), "H5Aget_type"));
   if (H5Tget_class(ft.get()) != H5T_STRING) fail("attribute " + name + " is not a string");
-  if (H5Tis_variable_str(ft.get()) > 0) {
+  H5Id s(checked(H5Aget_space(a.get()), "H5Aget_space"));
+  const bool vl = H5Tis_variable_str(ft.get()) > 0;
+  const std::size_t len = vl ? sizeof(char*) : H5Tget_size(ft.get());
+  const std::size_t n = checked_values(a.get(), attr_dims(a.get(), name), len, "attribute " + name);
+  if (vl) {
     H5Id mt = vl_string_type();
-    H5Id s(checked(H5Aget_space(a.get()), "H5Aget_space"));
-    const hssize_t n = H5Sget_simple_extent_npoints(s.get());
-    std::vector<char*> p(static_cast<std::size_t>(std::max<hssize_t>(n, 1)), nullptr);
+    std::vector<char*> p(n, nullptr);
     check(H5Aread(a.get(), mt.get(), p.data()), "H5Aread " + name);
     std::string out = p[0] ? p[0] : "";
     H5Dvlen_reclaim(mt.get(), s.get(), H5P_DEFAULT, p.data());
     return out;
   }
-  const std::size_t len = H5Tget_size(ft.get());
-  H5Id s(checked(H5Aget_space(a.get()), "H5Aget_space"));
-  const hssize_t n = H5Sget_simple_extent_npoints(s.get());
-  std::vector<char> buf(len * static_cast<std::size_t>(std::max<hssize_t>(n, 1)) + 1, '\0');
+  if (len == 0) fail("attribute " + name + " has a string type of size 0");
+  std::vector<char> buf(len * n + 1, '\0');
   check(H5Aread(a.get(), ft.get(), buf.data()), "H5Aread " + name);
   return std::string(buf.data(), strnlen(buf.data(), len));
 }
 
 std::int64_t read_attr_int(hid_t obj, const std::string& name) {
-  H5Id a(checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "H5Aopen " + name));
+  H5Id a = open_scalar_number_attr(obj, name);
   std::int64_t v = 0;
   check(H5Aread(a.get(), H5T_NATIVE_INT64, &v), "H5Aread " + name);
   return v;
 }
 
 double read_attr_double(hid_t obj, const std::string& name) {
-  H5Id a(checked(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "H5Aopen " + name));
+  H5Id a = open_scalar_number_attr(obj, name);
   double v = 0;
   check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, &v), "H5Aread " + name);
   return v;
@@ -296,6 +384,47 @@ void write_rows(hid_t dset, hid_t memtype, const void* buf, hsize_t start, hsize
   check(H5Dwrite(dset, memtype, ms.get(), fs.get(), H5P_DEFAULT, buf), "H5Dwrite");
 }
 
+bool chunks_fit(hid_t dset, hsize_t first_row, hsize_t n_rows) {
+  H5Id dcpl(H5Dget_create_plist(dset));
+  if (!dcpl.valid()) return false;
+  if (H5Pget_layout(dcpl.get()) != H5D_CHUNKED || n_rows == 0) return true;
+  const std::vector<hsize_t> d = dims(dset);
+  std::vector<hsize_t> chunk(d.size(), 1);
+  if (d.empty() || H5Pget_chunk(dcpl.get(), static_cast<int>(d.size()), chunk.data()) != static_cast<int>(d.size())) return false;
+  for (hsize_t c : chunk)
+    if (c == 0) return false;
+  H5Id file(H5Iget_file_id(dset));
+  hsize_t file_bytes = 0;
+  if (!file.valid() || H5Fget_filesize(file.get(), &file_bytes) < 0) return false;
+  // Every chunk the rows touch: first index along the rows, every index along the trailing dimensions.
+  std::vector<hsize_t> at(d.size(), 0), first(d.size(), 0), last(d.size(), 0);
+  first[0] = first_row / chunk[0];
+  last[0] = (first_row + n_rows - 1) / chunk[0];
+  for (std::size_t a = 1; a < d.size(); ++a) last[a] = d[a] ? (d[a] - 1) / chunk[a] : 0;
+  at = first;
+  for (std::size_t visited = 0; visited < (std::size_t{1} << 20); ++visited) {
+    std::vector<hsize_t> offset(d.size());
+    for (std::size_t a = 0; a < d.size(); ++a) offset[a] = at[a] * chunk[a];
+    hsize_t stored = 0;
+    if (H5Dget_chunk_storage_size(dset, offset.data(), &stored) >= 0 && stored > file_bytes) return false;
+    std::size_t a = d.size();
+    while (a-- > 0) {
+      if (at[a] < last[a]) {
+        ++at[a];
+        break;
+      }
+      at[a] = first[a];
+    }
+    if (a == static_cast<std::size_t>(-1)) return true;
+  }
+  return true;  // more than 2^20 chunks per read: the rest is left to libhdf5
+}
+
+bool all_chunks_fit(hid_t dset) {
+  const std::vector<hsize_t> d = dims(dset);
+  return d.empty() || chunks_fit(dset, 0, d[0]);
+}
+
 bool read_rows(hid_t dset, hid_t memtype, void* buf, hsize_t start, hsize_t n_rows) {
   std::vector<hsize_t> d = dims(dset);
   if (d.empty()) {  // scalar dataset
@@ -303,6 +432,7 @@ bool read_rows(hid_t dset, hid_t memtype, void* buf, hsize_t start, hsize_t n_ro
   }
   if (start + n_rows > d[0]) return false;
   if (n_rows == 0) return true;
+  if (!chunks_fit(dset, start, n_rows)) return false;
   H5Id fs(H5Dget_space(dset));
   if (!fs.valid()) return false;
   std::vector<hsize_t> off(d.size(), 0), cnt = d;
@@ -345,6 +475,7 @@ std::string read_string_dataset(hid_t dset) {
   H5Id s(checked(H5Dget_space(dset), "H5Dget_space"));
   if (H5Sget_simple_extent_npoints(s.get()) != 1) fail("string dataset is not scalar");
   if (H5Tis_variable_str(ft.get()) > 0) {
+    check_vl_strings(dset, 1, "string dataset");
     H5Id mt = vl_string_type();
     char* p = nullptr;
     check(H5Dread(dset, mt.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &p), "H5Dread string");
@@ -353,6 +484,8 @@ std::string read_string_dataset(hid_t dset) {
     return out;
   }
   const std::size_t len = H5Tget_size(ft.get());
+  if (len == 0) fail("string dataset has a type of size 0");
+  checked_values(dset, {1}, len, "string dataset");
   std::vector<char> buf(len + 1, '\0');
   check(H5Dread(dset, ft.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "H5Dread string");
   return std::string(buf.data(), strnlen(buf.data(), len));

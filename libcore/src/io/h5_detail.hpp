@@ -53,12 +53,28 @@ H5Id create_file(const std::filesystem::path& path);
 bool exists(hid_t loc, const std::string& path);
 /// Opens a group / dataset; throws std::runtime_error "<file>: missing group|dataset <path>".
 H5Id open_group(hid_t loc, const std::string& path, const std::string& file);
+/// open_dataset also checks the storage (check_storage).
 H5Id open_dataset(hid_t loc, const std::string& path, const std::string& file);
+/// A compact or contiguous dataset of fixed-size values must store exactly n_values × type size bytes
+/// (a contiguous one may store none: never written, read as the fill value); libhdf5 1.10 copies out of
+/// bounds when a corrupt layout says otherwise. A chunked dataset's stored size is not checked (filters
+/// change it), but its chunk shape is bounded like any read (checked_values): libhdf5 allocates one whole
+/// chunk per read, 4 GB for a corrupt chunk shape. Throws std::runtime_error "<where>: ...".
+void check_storage(hid_t dset, const std::string& where);
 /// Creates the group path below loc, with intermediate groups; opens it if it exists.
 H5Id require_group(hid_t loc, const std::string& path);
 
 /// Dimensions of a dataset's dataspace.
 std::vector<hsize_t> dims(hid_t dset);
+/// Files are untrusted: a corrupt header may claim any extent. The most bytes a dataset or attribute of
+/// the file holding `obj` can hold when read is bounded by the file's size times deflate's largest ratio
+/// (1032:1), plus 1 MiB for small files and fill values: read_limit_bytes(obj).
+std::uint64_t read_limit_bytes(hid_t obj);
+/// Π max(dᵢ, 1) over `dims` (an empty leading dimension still counts its trailing ones, which size the
+/// per-row buffers). Throws std::runtime_error "<where>: ..." if the product overflows or the values,
+/// `elem_size` bytes each, exceed read_limit_bytes(obj).
+std::size_t checked_values(hid_t obj, const std::vector<hsize_t>& dims, std::size_t elem_size, const std::string& where);
+
 /// Dataset type class (H5T_INTEGER, H5T_FLOAT, H5T_STRING …) and size in bytes.
 H5T_class_t type_class(hid_t dset);
 std::size_t type_size(hid_t dset);
@@ -71,7 +87,8 @@ void write_attr(hid_t obj, const std::string& name, double value);
 /// Fixed-length NUL-terminated ASCII string array (H5MD box/boundary).
 void write_attr_fixed_strings(hid_t obj, const std::string& name, const std::vector<std::string>& value);
 bool has_attr(hid_t obj, const std::string& name);
-/// Reads a scalar string attribute, fixed or variable length. Throws std::runtime_error on failure.
+/// Reads a scalar string attribute, fixed or variable length; read_attr_int / read_attr_double a scalar
+/// numeric one (one value of integer or float class). Throw std::runtime_error naming the attribute.
 std::string read_attr_string(hid_t obj, const std::string& name);
 std::int64_t read_attr_int(hid_t obj, const std::string& name);
 double read_attr_double(hid_t obj, const std::string& name);
@@ -82,7 +99,14 @@ H5Id create_appendable(hid_t loc, const std::string& name, hid_t type, const std
                        hsize_t chunk_rows, int deflate);
 /// Writes `n_rows` rows at row `start` (extending the dataset to at least start + n_rows).
 void write_rows(hid_t dset, hid_t memtype, const void* buf, hsize_t start, hsize_t n_rows);
-/// Reads `n_rows` rows starting at row `start` into buf (caller sizes it). Returns false on HDF5 failure.
+/// False if a chunk that rows [first_row, first_row + n_rows) touch claims to store more bytes than the
+/// whole file: libhdf5 allocates a chunk's stored size, as its index says, before reading it (4 GB for
+/// a corrupt index entry). True for unchunked datasets.
+bool chunks_fit(hid_t dset, hsize_t first_row, hsize_t n_rows);
+/// chunks_fit over every row (a whole-dataset read).
+bool all_chunks_fit(hid_t dset);
+/// Reads `n_rows` rows starting at row `start` into buf (caller sizes it). Returns false on HDF5 failure
+/// or a corrupt chunk (chunks_fit).
 bool read_rows(hid_t dset, hid_t memtype, void* buf, hsize_t start, hsize_t n_rows);
 /// Sets the first dimension to n_rows.
 void set_rows(hid_t dset, hsize_t n_rows);
