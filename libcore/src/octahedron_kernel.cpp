@@ -1,5 +1,6 @@
 // Octahedron–octahedron pair kernel (see contact/octahedron_kernel.hpp, docs/contact-model.md).
 #include "creepkit/core/contact/octahedron_kernel.hpp"
+#include "inside_tolerance.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -16,7 +17,7 @@ namespace creepkit::core {
 
 namespace {
 
-constexpr double kInsideTol = 1e-14;                      // physics.md §2.4 [d_p]
+using detail::kInsideTol;
 constexpr double kInvSqrt3 = 0.57735026918962576451;      // 1/√3
 constexpr double kFaceAreaPerR2 = 0.86602540378443864676; // A_f / R² = √3/2
 constexpr double kSign[2] = {1.0, -1.0};

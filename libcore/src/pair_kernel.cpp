@@ -6,6 +6,7 @@
 #include "creepkit/core/contact/octahedron_kernel.hpp"
 
 #include "creepkit/core/orientation.hpp"
+#include "inside_tolerance.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -19,7 +20,7 @@ namespace creepkit::core {
 namespace {
 
 
-constexpr double kInsideTol = 1e-14;      // physics.md §2.4 [d_p]
+using detail::kInsideTol;
 constexpr int kMaxVerts = kMaxGeometryVectors;
 constexpr int kMaxTable = (kMaxGeometryVectors / 2) * (kMaxGeometryVectors / 2);
 constexpr int kMaxPoly = 64;
