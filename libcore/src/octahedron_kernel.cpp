@@ -121,21 +121,20 @@ struct Table {
   std::uint32_t reached;    // bit g set: some vertex of the OTHER is at distance ≥ −tol of OWN plane g
 };
 
-// Bit g set iff x[g] > tol, for the 8 entries of one table column.
+#if !defined(__SSE2__)
+// The scalar forms of compare_mask (used only without SSE2), for the 8 entries of one table column: bit g
+// set iff x[g] > tol (above_mask), iff x[g] >= lim, false for NaN (at_least_mask).
 inline std::uint32_t above_mask(const double* x, double tol) {
-#if defined(__SSE2__)
-  const __m128d tv = _mm_set1_pd(tol);
-  const int m0 = _mm_movemask_pd(_mm_cmpgt_pd(_mm_loadu_pd(x), tv));
-  const int m1 = _mm_movemask_pd(_mm_cmpgt_pd(_mm_loadu_pd(x + 2), tv));
-  const int m2 = _mm_movemask_pd(_mm_cmpgt_pd(_mm_loadu_pd(x + 4), tv));
-  const int m3 = _mm_movemask_pd(_mm_cmpgt_pd(_mm_loadu_pd(x + 6), tv));
-  return static_cast<std::uint32_t>(m0 | (m1 << 2) | (m2 << 4) | (m3 << 6));
-#else
   std::uint32_t m = 0;
   for (int g = 0; g < 8; ++g) m |= (x[g] > tol ? 1u : 0u) << g;
   return m;
-#endif
 }
+inline std::uint32_t at_least_mask(const double* x, double lim) {
+  std::uint32_t m = 0;
+  for (int g = 0; g < 8; ++g) m |= (x[g] >= lim ? 1u : 0u) << g;
+  return m;
+}
+#endif
 
 // A pair of doubles as a GCC/Clang vector (SSE2 width, no -march needed; the arithmetic is lane-wise, so
 // the results are those of scalar code).
@@ -144,21 +143,6 @@ using V2 = double __attribute__((vector_size(16)));
 inline V2 swap_lanes(V2 x) { return V2{x[1], x[0]}; }
 inline void store2(double* dst, V2 x) { __builtin_memcpy(dst, &x, sizeof x); }
 
-// Bit g set iff x[g] ≥ lim (false for NaN), for the 8 entries of one table column.
-inline std::uint32_t at_least_mask(const double* x, double lim) {
-#if defined(__SSE2__)
-  const __m128d tv = _mm_set1_pd(lim);
-  const int m0 = _mm_movemask_pd(_mm_cmpge_pd(_mm_loadu_pd(x), tv));
-  const int m1 = _mm_movemask_pd(_mm_cmpge_pd(_mm_loadu_pd(x + 2), tv));
-  const int m2 = _mm_movemask_pd(_mm_cmpge_pd(_mm_loadu_pd(x + 4), tv));
-  const int m3 = _mm_movemask_pd(_mm_cmpge_pd(_mm_loadu_pd(x + 6), tv));
-  return static_cast<std::uint32_t>(m0 | (m1 << 2) | (m2 << 4) | (m3 << 6));
-#else
-  std::uint32_t m = 0;
-  for (int g = 0; g < 8; ++g) m |= (x[g] >= lim ? 1u : 0u) << g;
-  return m;
-#endif
-}
 
 // above_mask(x, kInsideTol) of one table column held in four lane pairs (planes 0–1, 2–3, 4–5, 6–7), with
 // two compare results packed per movmskps.
