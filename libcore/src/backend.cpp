@@ -1,6 +1,7 @@
 #include "creepkit/core/dynamics/backend.hpp"
 
 #include "creepkit/core/format.hpp"
+#include "creepkit/core/step_strain.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -36,6 +37,7 @@ OverdampedParams CreepProtocol::overdamped_params() const {
   p.D_c = D_c;
   p.pressure = pressure;
   p.sigma_ext = sigma_ext;
+  p.fixed_cell = fixed_cell;
   return p;
 }
 
@@ -60,6 +62,11 @@ void CreepProtocol::validate() const {
     if (!std::isfinite(t)) bad(w, "frames_at entry", t, "[t_0] must be finite");
   if (!(skin > 0.0) || !std::isfinite(skin)) bad(w, "skin", skin, "[d_p] must be > 0");
   if (integrator.empty()) throw std::invalid_argument(w + ": integrator name is empty");
+  try {
+    validate_step_strain(step_strain_xx);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(w + ": " + e.what());
+  }
   overdamped_params().validate();
 }
 

@@ -2,6 +2,7 @@
 
 #include "creepkit/core/dynamics/integrator_factory.hpp"
 #include "creepkit/core/dynamics/random_sequential_addition.hpp"
+#include "creepkit/core/step_strain.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -131,7 +132,8 @@ CreepResult OverdampedBackend::creep(const CreepProtocol& p, const CreepStart& s
   State x = start.packing;
   x.step = 0;
   x.time = 0.0;
-  const Cell h0 = x.cell;
+  const Cell h0 = x.cell;  // strains are against the packing's own cell, so they include the step
+  x = step_strain_xx(x, p.step_strain_xx);  // t = 0⁺ (replaced by the resume point's state below)
   OverdampedSystem system(start.model, op, p.skin);
   system.evaluate(x);  // fails here, before any output, if the packing cannot be evaluated
   const std::unique_ptr<Integrator> integrator = make_integrator(p.integrator);
@@ -254,7 +256,7 @@ CreepResult OverdampedBackend::creep(const CreepProtocol& p, const CreepStart& s
   };
 
   if (!start.resume) {
-    emit_frame(kFrameStart);  // t = 0: the packing, before σ_ext acts
+    emit_frame(kFrameStart);  // t = 0: the packing (after the step strain, if any), before σ_ext acts
     if (p.observables_every > 0.0) emit_sample();
     checkpoint(false);  // a run stopped at any later point can be resumed
   }

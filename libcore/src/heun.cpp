@@ -43,7 +43,7 @@ void euler_predict(const State& x, const StateRates& r, double dt, State& out) {
     out.s[i] = Cell::wrap(x.s[i] + ds);
     out.q[i] = apply_rotation_increment(x.q[i], dt * r.omega[i]);
   }
-  out.cell = cell_from_metric_checked(x.cell.metric() + dt * r.g_dot, x);
+  out.cell = r.cell_fixed ? x.cell : cell_from_metric_checked(x.cell.metric() + dt * r.g_dot, x);
   out.step = x.step;
   out.time = x.time + dt;
 }
@@ -63,7 +63,8 @@ void heun_step(State& x, double dt, const RateFunction& rates, HeunWorkspace& ws
     x.s[i] = Cell::wrap(x.s[i] + ds);
     x.q[i] = apply_rotation_increment(x.q[i], half * (ws.k1.omega[i] + ws.k2.omega[i]));
   }
-  x.cell = cell_from_metric_checked(x.cell.metric() + half * (ws.k1.g_dot + ws.k2.g_dot), x);
+  if (!(ws.k1.cell_fixed && ws.k2.cell_fixed))
+    x.cell = cell_from_metric_checked(x.cell.metric() + half * (ws.k1.g_dot + ws.k2.g_dot), x);
   x.step += 1;
   x.time += dt;
 }

@@ -31,6 +31,9 @@ void OverdampedParams::validate() const {
   positive(D_c, "D_c", "");
   positive(pressure, "pressure", "[Y]");
   if (!std::isfinite(sigma_ext)) throw std::invalid_argument("sigma_ext = " + num(sigma_ext) + " must be finite [Y]");
+  if (fixed_cell && sigma_ext != 0.0)
+    throw std::invalid_argument("sigma_ext = " + num(sigma_ext) +
+                                " [Y] must be 0 with a fixed cell (the applied stress acts only through the cell law)");
 }
 
 Eigen::Matrix3d applied_stress(double pressure, double sigma_ext) {
@@ -51,6 +54,11 @@ void overdamped_rates(const State& x, const Evaluation& ev, const OverdampedPara
   for (std::int64_t i = 0; i < n; ++i) {
     out.s_dot[i] = mode_a ? Eigen::Vector3d(h.transpose() * ev.force[i] * inv_dg) : Eigen::Vector3d(hi * ev.force[i] * inv_dg);
     out.omega[i] = ev.moment[i] * inv_dr;
+  }
+  out.cell_fixed = p.fixed_cell;
+  if (p.fixed_cell) {
+    out.g_dot.setZero();
+    return;
   }
   const Eigen::Matrix3d st_app = x.cell.stress_to_lattice(applied_stress(p.pressure, p.sigma_ext));
   const Eigen::Matrix3d gd = (ev.sigma_int_lattice - st_app) / p.D_c;

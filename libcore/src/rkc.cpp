@@ -45,7 +45,7 @@ void apply_increment_impl(const State& x0, const StateIncrement& d, double tau, 
     throw std::invalid_argument("apply_increment: increment for " + std::to_string(d.ds.size()) +
                                 " grains, state has " + std::to_string(x0.size()));
   const std::int64_t n = static_cast<std::int64_t>(x0.size());
-  const Cell cell = cell_from_metric_checked(x0.cell.metric() + d.dg, x0, stage);
+  const Cell cell = d.cell_fixed ? x0.cell : cell_from_metric_checked(x0.cell.metric() + d.dg, x0, stage);
   out.s.resize(x0.size());
   out.s_unwrapped.resize(x0.size());
   out.q.resize(x0.size());
@@ -182,6 +182,7 @@ void RkcIntegrator::step(State& x, double dt, const RateFunction& rates) {
   }
   d_prev2_.dg.setZero();
   d_prev_.dg = m1 * f0_.g_dot;
+  d_prev_.cell_fixed = f0_.cell_fixed;
 
   for (int j = 2; j <= k.stages; ++j) {
     apply_increment_impl(x, d_prev_, k.c[j - 1] * dt, j - 1, stage_);
@@ -194,12 +195,13 @@ void RkcIntegrator::step(State& x, double dt, const RateFunction& rates) {
       d_cur_.theta[i] = mu * d_prev_.theta[i] + nu * d_prev2_.theta[i] + mt * fj_.omega[i] + gt * f0_.omega[i];
     }
     d_cur_.dg = mu * d_prev_.dg + nu * d_prev2_.dg + mt * fj_.g_dot + gt * f0_.g_dot;
+    d_cur_.cell_fixed = d_prev_.cell_fixed && fj_.cell_fixed;
     std::swap(d_prev2_, d_prev_);  // δ_{j−2} ← δ_{j−1}
     std::swap(d_prev_, d_cur_);    // δ_{j−1} ← δ_j
   }
 
   // X_{n+1} = X_0 ⊕ δ_s (d_prev_ now holds δ_s).
-  const Cell cell = cell_from_metric_checked(x.cell.metric() + d_prev_.dg, x, k.stages);
+  const Cell cell = d_prev_.cell_fixed ? x.cell : cell_from_metric_checked(x.cell.metric() + d_prev_.dg, x, k.stages);
 #pragma omp parallel for schedule(static) if (ni >= kParallelMinGrains)
   for (std::int64_t i = 0; i < ni; ++i) {
     x.s_unwrapped[i] += d_prev_.ds[i];

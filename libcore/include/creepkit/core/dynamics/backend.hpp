@@ -5,7 +5,8 @@
 //   * JamProtocol:   jam N grains at the hydrostatic pressure P (physics.md §4) → a JamResult;
 //   * CreepProtocol: creep at σ_app = σ_ext e_x⊗e_x + P I (compressive-positive, physics.md §3.3, §5) for
 //     a duration, from a start packing or from a resume point → FrameSamples at the frame schedule
-//     (frame_schedule.hpp) and MacroSamples every observables_every.
+//     (frame_schedule.hpp) and MacroSamples every observables_every. Optionally at a fixed cell (ġ ≡ 0:
+//     grain relaxation only, D_c plays no role) and from a step-strained start (step_strain.hpp).
 // Observers are the trajectory writer and checkpointer (creepkit::io::TrajectoryObserver), progress and
 // signal handling (apps), or in-process analysis (they receive core::Frame, which is all libanalysis
 // reads). The built-in engine is OverdampedBackend (builtin_backend.hpp); another engine (e.g. LAMMPS)
@@ -54,6 +55,13 @@ struct JamProtocol {
 };
 
 /// Creep at σ_app = σ_ext e_x⊗e_x + P I, σ_ext switched on at t = 0⁺ (physics.md §5).
+/// Stress relaxation (docs/relaxation.md): fixed_cell = true keeps h constant bit for bit (ġ ≡ 0, so D_c
+/// and σ_app drop out; sigma_ext must be 0), and step_strain_xx = ε applies h → (I + ε x̂x̂) h to the start
+/// packing at t = 0 with lattice coordinates and orientations unchanged, i.e. an affine step (ε < 0
+/// compresses along x; stresses stay compressive-positive, so a compressive step raises σ_xx). Frame 0 and
+/// the t = 0 sample are then the strained state at t = 0⁺; strains are still measured against the
+/// packing's own cell h_0, so they show the step (E_xx = ε + ε²/2). Either option works with or
+/// without the other and with every integrator.
 struct CreepProtocol {
   double sigma_ext = 0.0;        ///< uniaxial compression along x [Y] (finite; ≥ 0 in the paper)
   double pressure = 0.0;         ///< P [Y] (> 0): the packing's jamming pressure
@@ -70,6 +78,8 @@ struct CreepProtocol {
   double observables_every = 0.0;///< dense MacroSample spacing [t_0]; ≤ 0 = only at frames
   double skin = 0.3;             ///< neighbour-list skin [d_p] (> 0)
   std::string integrator = "heun";  ///< make_integrator() name
+  bool fixed_cell = false;       ///< ġ ≡ 0: the cell never moves (requires sigma_ext == 0)
+  double step_strain_xx = 0.0;   ///< affine step ε along x at t = 0 (dimensionless, |ε| < 1, compressive < 0)
 
   /// The dissipation parameters (D_r must be resolved, see resolve_creep_protocol).
   OverdampedParams overdamped_params() const;

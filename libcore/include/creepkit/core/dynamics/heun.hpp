@@ -7,6 +7,9 @@
 //   s ← s + (Δt/2)(ṡ¹ + ṡ²);  q ← Exp((Δt/2)(ω¹ + ω²)) ⊗ q (renormalised);  g ← g + (Δt/2)(ġ¹ + ġ²),
 //   h ← sqrtm(g) (symmetric gauge; g symmetrised), s^u accumulates the same increment, s is wrapped
 //   into [0,1)³, step += 1, t += Δt.
+// Fixed cell: when the rates say cell_fixed (ġ ≡ 0 by construction, e.g. the fixed-cell creep protocol),
+// the predictor and the step keep the cell object as it is (h, h⁻¹, Ω bit for bit, in whatever gauge it
+// is) instead of h ← sqrtm(g), so a fixed cell stays bitwise constant and is never re-gauged.
 // The rate function is the physics (Mode A/B overdamped rates, overdamped.hpp); the integrator is
 // generic and has no knowledge of contacts. Per-grain updates run OpenMP-parallel, one grain per
 // iteration, so the result is bitwise independent of the thread count.
@@ -27,6 +30,8 @@ struct StateRates {
   std::vector<Eigen::Vector3d> s_dot;  ///< ṡ_i, lattice velocity [1/t_0]
   std::vector<Eigen::Vector3d> omega;  ///< ω_i, lab-frame angular velocity [rad/t_0]
   Eigen::Matrix3d g_dot = Eigen::Matrix3d::Zero();  ///< ġ [d_p²/t_0], symmetric
+  /// The cell does not move (ġ is identically zero): integrators keep the cell exactly as it is.
+  bool cell_fixed = false;
 };
 
 /// Fills `rates` (resized by the callee) for `state`. May throw (e.g. non-finite forces).

@@ -6,6 +6,10 @@
 //   both:                   D_c ġ     = σ̃_int − σ̃_app,    σ̃_app = Ω h⁻¹ σ_app h⁻ᵀ (current cell)
 // with σ_app = σ_ext e_x⊗e_x + P I (compressive-positive; σ_ext > 0 shortens the cell along x).
 // Only the non-affine velocity h ṡ_i is damped; the Cartesian velocity is ṙ_i = h ṡ_i + ḣ s_i.
+// Fixed cell (fixed_cell = true): ġ ≡ 0 instead of the cell law, so D_c and σ_app play no role; the grains
+// follow the same Mode A/B law in the fixed h (a gradient flow of U alone: U(t) is non-increasing), and
+// the rates carry cell_fixed so the integrators keep h bit for bit (heun.hpp). σ_ext must then be 0:
+// it acts only through the cell law, and a non-zero value would record a load the run never applies.
 //
 // Units (physics.md §5.4): Mode B t_0 = D_g/(Y d_p) with D_g in force·time/length, D_r = D_g d_p²
 // (default); Mode A t_0 = D_g/(Y d_p³), D_r = D_g. D_c in [Y d_p t_0] such that ġ [d_p²/t_0].
@@ -33,6 +37,7 @@ struct OverdampedParams {
   double D_c = 1.0;        ///< cell dissipation constant (> 0)
   double pressure = 1e-4;  ///< P [Y] (> 0)
   double sigma_ext = 0.0;  ///< extra uniaxial compression along lab x [Y] (≥ 0 in the paper)
+  bool fixed_cell = false; ///< ġ ≡ 0 (header comment); requires sigma_ext == 0
   /// Throws std::invalid_argument naming the first bad field, its value and the allowed range.
   void validate() const;
 };
@@ -40,11 +45,13 @@ struct OverdampedParams {
 /// σ_app = σ_ext e_x⊗e_x + P I [Y], compressive-positive (physics.md §3.3).
 Eigen::Matrix3d applied_stress(double pressure, double sigma_ext);
 
-/// Rates of a state from its evaluation (forces, moments, σ̃_int).
+/// Rates of a state from its evaluation (forces, moments, σ̃_int); with params.fixed_cell, ġ = 0 and
+/// out.cell_fixed = true.
 void overdamped_rates(const State& state, const Evaluation& ev, const OverdampedParams& params, StateRates& out);
 
 /// H_app = U + P Ω + Ω_0 σ_ext E_xx(g) [Y d_p³]: the Lyapunov function of the creep dynamics
-/// (physics.md §5.1), with E from the start cell h_0 (Green–Lagrange, tension-positive).
+/// (physics.md §5.1), with E from the start cell h_0 (Green–Lagrange, tension-positive). With a fixed
+/// cell it is U plus a constant, so U itself is the Lyapunov function.
 double applied_enthalpy(double energy, const Cell& cell, const Cell& start_cell, const OverdampedParams& params);
 
 /// The whole-configuration evaluation packaged as a rate function for the integrator: owns the neighbour

@@ -18,7 +18,10 @@
 // which is the textbook recurrence Y_j = (1−μ_j−ν_j) Y_0 + μ_j Y_{j−1} + ν_j Y_{j−2} + … with Y_j = Y_0 + δ_j.
 // The state is not a vector space, so δ lives in the tangent space at X_0 and ⊕ is
 //   s_i = wrap(s_i0 + Δs_i), s_i^u = s_i0^u + Δs_i;  q_i = Exp(θ_i) ⊗ q_i0 (renormalised, lab-frame θ_i);
-//   g = sym(g_0 + Δg), h = sqrtm(g)  (fail if λ_min(g) ≤ 0).
+//   g = sym(g_0 + Δg), h = sqrtm(g)  (fail if λ_min(g) ≤ 0);  a fixed cell (every stage's rates say
+//   cell_fixed, heun.hpp) is instead kept bit for bit, h = h_0, in its own gauge.
+// With the cell fixed the stiffest rate is the grains' (λ_max ≈ 4 k_ref/D_g in Mode B), so that is the
+// bound the stage count must satisfy.
 // For s and g the update is exactly RKC2. For the rotations the stage rates ω (lab-frame angular velocities)
 // are combined as if they were derivatives of θ, i.e. dexp⁻¹_θ is replaced by the identity: a first-order-
 // consistent composition, whose defect (½ θ × ω = O(Δt²) along the step) enters the local error at O(Δt³),
@@ -70,6 +73,7 @@ struct StateIncrement {
   std::vector<Eigen::Vector3d> ds;
   std::vector<Eigen::Vector3d> theta;
   Eigen::Matrix3d dg = Eigen::Matrix3d::Zero();
+  bool cell_fixed = false;  ///< keep the start state's cell exactly (dg is then zero)
 };
 
 class RkcIntegrator final : public Integrator {
@@ -105,7 +109,7 @@ class RkcIntegrator final : public Integrator {
 };
 
 /// X_0 ⊕ δ at time x0.time + tau [t_0] (step counter kept): s = wrap(s_0 + Δs), s^u = s^u_0 + Δs,
-/// q = Exp(θ) ⊗ q_0 renormalised, h = sqrtm(sym(g_0 + Δg)). Throws std::invalid_argument if the sizes
+/// q = Exp(θ) ⊗ q_0 renormalised, h = sqrtm(sym(g_0 + Δg)) (h = h_0 if delta.cell_fixed). Throws std::invalid_argument if the sizes
 /// differ, std::domain_error naming the step if the metric is not positive definite or not finite.
 void apply_increment(const State& x0, const StateIncrement& delta, double tau, State& out);
 
