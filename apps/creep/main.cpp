@@ -5,6 +5,9 @@
 // then log-spaced, uniform and requested frames, each with its contacts and observables) and the
 // checkpoints; RunControl (below) asks for checkpoints by wall time, step count and on SIGINT/SIGTERM and
 // prints the progress. --resume continues bit for bit.
+// Stress relaxation (docs/relaxation.md): --fixed-cell freezes the cell (ġ ≡ 0, D_c unused; --sigma-ext
+// may then be omitted and must be 0) and --step-strain-xx EPS applies h → (I + EPS x̂x̂) h, an affine step
+// with lattice coordinates kept, at t = 0.
 #include "checkpoint_every.hpp"
 #include "cli.hpp"
 #include "stop_signal.hpp"
@@ -96,6 +99,23 @@ class RunControl final : public core::Observer {
   double t_start_ = 0.0;
 };
 
+// A checkpoint written before an option existed lacks its key; its run had the option's default, so a
+// resume with the default value drops the key from the comparison instead of refusing the run.
+void accept_options_older_than_the_checkpoint(json& options, const std::string& ckpt_path) {
+  if (!fs::exists(ckpt_path)) return;  // TrajectoryObserver::resume reports the missing file
+  const json old = io::read_checkpoint(ckpt_path).options;
+  const json defaults = {{"fixed_cell", false}, {"step_strain_xx", 0.0}};
+  for (auto it = defaults.begin(); it != defaults.end(); ++it)
+    if (!old.contains(it.key()) && options[it.key()] == it.value()) options.erase(it.key());
+}
+
+// σ_int of the packing before the step strain, Voigt order xx yy zz yz xz xy [Y] (compressive-positive).
+json sigma_int_voigt(const io::Packing& packing) {
+  const core::Evaluation ev = core::evaluate_configuration(packing.state, packing.model, core::EvaluationOptions{});
+  const Eigen::Matrix3d& s = ev.sigma_int;
+  return json::array({s(0, 0), s(1, 1), s(2, 2), s(1, 2), s(0, 2), s(0, 1)});
+}
+
 std::string integrator_list() {
   std::string s;
   for (const std::string& n : core::integrator_names()) s += (s.empty() ? "" : " | ") + n;
@@ -115,18 +135,27 @@ int main(int argc, char** argv) {
     bool resume = false;
     std::uint64_t stop_at_step = 0;
     bool no_fsync = false;
+    bool fixed_cell = false;
+    double step_strain = 0.0;
     const std::string integrator_help = "time integrator: " + integrator_list() + " (heun is the reference, physics.md 5.2)";
     po::options_description desc("Options (all times in simulation units t_0 = D_g/(Y d_p) in Mode B; stresses in Y)");
     desc.add_options()                                                                                      //
         ("output,o", po::value<std::string>(&output)->required(), "trajectory (creepkit H5MD), appended frame by frame")  //
-        ("sigma-ext", po::value<double>(&sigma_ext)->required(), "uniaxial compressive stress along x [Y], on at t = 0+")  //
+        ("sigma-ext", po::value<double>(&sigma_ext),
+         "uniaxial compressive stress along x [Y], on at t = 0+ (required unless --fixed-cell; must then be 0)")  //
         ("duration", po::value<double>(&duration)->required(), "simulated time [t_0]")                  //
         ("mode", po::value<std::string>(&mode_name)->default_value("B"), "dissipation: B (Cartesian, production) | A (seed-literal lattice)")  //
         ("dt", po::value<double>(&dt)->default_value(0.0), "time step [t_0]; 0 = 0.25 D_g/(mu k_ref) (physics.md 5.3)")  //
         ("integrator", po::value<std::string>(&integrator)->default_value("heun"), integrator_help.c_str())  //
         ("D-g", po::value<double>(&D_g)->default_value(1.0), "translational dissipation constant")        //
         ("D-r", po::value<double>(&D_r)->default_value(0.0), "rotational dissipation; 0 = D_g d_p^2 (B) or D_g (A)")  //
-        ("D-c", po::value<double>(&D_c)->default_value(1.0), "cell dissipation constant")                 //
+        ("D-c", po::value<double>(&D_c)->default_value(1.0), "cell dissipation constant (unused with --fixed-cell)")  //
+        ("fixed-cell", po::bool_switch(&fixed_cell),
+         "keep the cell fixed bit for bit (cell rate 0, D_c and sigma_app unused): grain relaxation only; "
+         "--sigma-ext must be 0 or omitted, since the applied stress acts only through the cell law")  //
+        ("step-strain-xx", po::value<double>(&step_strain)->default_value(0.0),
+         "affine step strain EPS along x at t = 0 (dimensionless, |EPS| < 1): h -> (I + EPS x x) h, lattice "
+         "coordinates and orientations kept; EPS < 0 compresses (raises the compressive-positive sigma_xx)")  //
         ("frames-log-from", po::value<double>(&t_log)->default_value(0.0), "first log-spaced frame time [t_0]; 0 = 10 dt")  //
         ("frames-per-decade", po::value<int>(&per_decade)->default_value(20), "log-spaced frames per decade (0 = none)")  //
         ("frames-every", po::value<double>(&frames_every)->default_value(0.0), "uniform frames every this [t_0] (0 = none)")  //
@@ -151,13 +180,18 @@ int main(int argc, char** argv) {
     pos.add("packing", 1);
     po::variables_map vm;
     if (!app::parse_command_line(argc, argv, app,
-                                 app + " PACKING.h5 -o TRAJ.h5 --sigma-ext S --duration T [options]\n\n"
-                                       "Overdamped creep of grains and cell under sigma_app = sigma_ext x x + P I.\n"
-                                       "P, the shape and the modulus come from the packing's /parameters.",
+                                 app + " PACKING.h5 -o TRAJ.h5 --sigma-ext S --duration T [options]\n" + app +
+                                     " PACKING.h5 -o TRAJ.h5 --fixed-cell --step-strain-xx EPS --duration T [options]\n\n"
+                                     "Overdamped creep of grains and cell under sigma_app = sigma_ext x x + P I, or (--fixed-cell)\n"
+                                     "grain relaxation in a fixed cell, e.g. after an affine step strain (--step-strain-xx).\n"
+                                     "P, the shape and the modulus come from the packing's /parameters.",
                                  desc, pos, vm, common, &hidden))
       return 0;
     app::apply_threads(common.threads);
     if (!(duration > 0.0)) throw po::error("--duration must be > 0 [t_0]");
+    if (!fixed_cell && !vm.count("sigma-ext")) throw po::error("--sigma-ext is required (unless --fixed-cell)");
+    if (fixed_cell && sigma_ext != 0.0)
+      throw po::error("--sigma-ext must be 0 with --fixed-cell: the applied stress acts only through the cell law");
     if (ckpt_path.empty()) ckpt_path = output + ".ckpt";
     const CheckpointEvery ckpt_every = parse_checkpoint_every(ckpt_every_s);
     const std::vector<double> requested = frames_at.empty() ? std::vector<double>{} : app::parse_number_list(frames_at, "--frames-at");
@@ -182,6 +216,8 @@ int main(int argc, char** argv) {
     cp.observables_every = obs_every;
     cp.skin = skin;
     cp.integrator = integrator;
+    cp.fixed_cell = fixed_cell;
+    cp.step_strain_xx = step_strain;
     cp = core::resolve_creep_protocol(cp, packing.model, packing.state.cell);
 
     // The options that define the run (a resume must match them exactly).
@@ -199,8 +235,11 @@ int main(int argc, char** argv) {
                     {"frames_at", requested},
                     {"observables_every", obs_every},
                     {"skin", skin_option},
-                    {"integrator", cp.integrator}};
+                    {"integrator", cp.integrator},
+                    {"fixed_cell", fixed_cell},
+                    {"step_strain_xx", step_strain}};
     options["skin"] = skin;
+    if (resume) accept_options_older_than_the_checkpoint(options, ckpt_path);
 
     io::TrajectoryObserver::Config tc;
     tc.trajectory = output;
@@ -210,6 +249,7 @@ int main(int argc, char** argv) {
     tc.parameters["creep"] = options;
     tc.parameters["creep"]["pressure"] = cp.pressure;
     tc.parameters["creep"]["t_0"] = cp.mode == core::DissipationMode::kB ? "D_g/(Y d_p)" : "D_g/(Y d_p^3)";
+    if (step_strain != 0.0) tc.parameters["creep"]["sigma_int_before_step"] = sigma_int_voigt(packing);
     tc.writer.command_line = app::command_line(argc, argv);
     tc.writer.fsync = !no_fsync;
     core::CreepStart start;

@@ -220,3 +220,50 @@ TEST(CreepApp, RecordsTheIntegratorAndRefusesAnUnknownOne) {
   EXPECT_THAT(msg, ::testing::HasSubstr("leapfrog"));
   EXPECT_FALSE(fs::exists(d / "bad.h5"));
 }
+
+// --fixed-cell --step-strain-xx: both options are recorded in the checkpointed options (a resume with
+// another step strain is refused), the cell in every stored frame is the step-strained packing cell, and
+// --stop-at-step then --resume reproduces the uninterrupted relaxation run bit for bit.
+TEST(CreepApp, FixedCellRelaxationRecordsItsOptionsAndResumesBitForBit) {
+  const fs::path d = creepkit::test::scratch_dir("creep");
+  auto relax = [&](const fs::path& out, const char* eps) {
+    return std::vector<std::string>{kBin, creepkit::test::kSmallPacking, "-o", out.string(), "--fixed-cell",
+                                    "--step-strain-xx", eps, "--duration", "300", "--frames-per-decade", "10",
+                                    "--observables-every", "25", "-q"};
+  };
+  ASSERT_EQ(run(relax(d / "whole.h5", "-1e-4")), 0);
+  const io::Checkpoint ck = io::read_checkpoint(d / "whole.h5.ckpt");
+  EXPECT_EQ(ck.options.at("fixed_cell").get<bool>(), true);
+  EXPECT_EQ(ck.options.at("step_strain_xx").get<double>(), -1e-4);
+  EXPECT_EQ(ck.options.at("sigma_ext").get<double>(), 0.0);
+  const auto edges = dataset(d / "whole.h5", "/particles/grains/box/edges/value");
+  ASSERT_GT(edges.size(), 9u * 5);
+  for (std::size_t k = 9; k < edges.size(); ++k) EXPECT_EQ(edges[k], edges[k % 9]) << k;
+  auto first = relax(d / "parts.h5", "-1e-4");
+  first.insert(first.end(), {"--stop-at-step", "217", "--threads", "2"});
+  ASSERT_EQ(run(first), 3);
+  auto other = relax(d / "parts.h5", "-2e-4");
+  other.push_back("--resume");
+  EXPECT_EQ(run(other), 1);  // changed step strain: refused
+  auto again = relax(d / "parts.h5", "-1e-4");
+  again.push_back("--resume");
+  ASSERT_EQ(run(again), 0);
+  expect_same_state(d / "whole.h5.ckpt", d / "parts.h5.ckpt");
+  for (const char* name : {"/particles/grains/position/value", "/particles/grains/orientation/value", "/creepkit/series/energy/value",
+                           "/creepkit/series/sigma_int/value", "/observables/sigma_int/value", "/creepkit/contacts/force"})
+    EXPECT_EQ(dataset(d / "whole.h5", name), dataset(d / "parts.h5", name)) << name;
+}
+
+// With --fixed-cell the applied stress has no way to act: a non-zero --sigma-ext is a usage error; without
+// --fixed-cell --sigma-ext stays required.
+TEST(CreepApp, FixedCellRefusesAnAppliedStressAndCreepStillNeedsOne) {
+  const fs::path d = creepkit::test::scratch_dir("creep");
+  EXPECT_EQ(run({kBin, creepkit::test::kSmallPacking, "-o", (d / "a.h5").string(), "--fixed-cell", "--sigma-ext", "1e-5",
+                 "--duration", "10", "-q"}),
+            2);
+  EXPECT_FALSE(fs::exists(d / "a.h5"));
+  EXPECT_EQ(run({kBin, creepkit::test::kSmallPacking, "-o", (d / "b.h5").string(), "--duration", "10", "-q"}), 2);
+  EXPECT_EQ(run({kBin, creepkit::test::kSmallPacking, "-o", (d / "c.h5").string(), "--fixed-cell", "--sigma-ext", "0",
+                 "--duration", "10", "-q"}),
+            0);
+}
