@@ -9,8 +9,18 @@ Reads creepkit-creep trajectories made with --fixed-cell --step-strain-xx EPS an
     fixed, so with r(0⁺) the affinely strained positions this is the whole non-affine motion);
   * local slopes on a log-spaced grid: n(t) = −d ln Δσ / d ln t (a power law Δσ ~ t^−n has constant n),
     1/τ(t) = −d ln Δσ / dt (an exponential has constant τ), b(t) = −d Δσ / d ln t (a logarithm has constant b);
-  * fits over stated windows: an exponential  A e^(−t/τ_fast)  on the first decay (t ≤ t_fast), a power law
-    B t^−n  and a logarithm  a − b ln t  on the intermediate window [t_pl0, t_pl1], and the exponential tail τ_L.
+  * fits over stated windows: an exponential  A e^(−t/τ_fast)  on the first decay (t ≤ --t-fast), a power law
+    B t^−n  and a logarithm  a − b ln t  on the widest window [t_pl0, t_pl1] ⊂ [t_fast, t_meas] where the local
+    n stays within ±--window-tol of its median, and the exponential tail τ_L (the σ∞ fit; flagged as a lower
+    bound when the run is shorter than 8 τ_L);
+  * the noise floor (larger of the tail fit's rms and |σ∞ − mean σ over the last 10%|) and t_meas, the last
+    time Δσ is above three floors; the mean relaxation time τ_mean = ∫_0^t_meas Δσ dt / Δσ(0⁺) and t_½;
+  * moduli from the step, C11 = −Δσ_xx/ε and C12 = −Δσ_transverse/ε, affine (t = 0⁺) and relaxed, with
+    G = (C11 − C12)/2, K = (C11 + 2 C12)/3, and the shear relaxation modulus G(t); from it the cell time that a
+    D_c gives (the cell law linearised about a cube of side L relaxes shear at the rate G/(D_c L), so
+    t_c = D_c L / G(t_c), --cell-times) and the D_c that makes t_c equal t_½, τ_mean or τ_L;
+  * between runs on one packing with different ε: linearity (--linearity); an ε = 0 run (--control) gives the
+    packing's own residual drift.
 
 A run is RUN = [LABEL=]A[+B...] where each of A, B is a trajectory or a chain of legs X>Y>Z (leg Y started by
 creepkit-creep from X's last frame with --fixed-cell and no step; its times are offset by X's duration): the
@@ -20,9 +30,9 @@ and from the next one after it, each coarser one only beyond --valid-steps of it
 started at the step carries its stiff transient for tens of steps); where two overlap, their difference is
 reported as the integration error.
 
-Writes --csv (one row per run), per-run tables (--tables DIR: t, Δσ/Δσ(0), the slopes and the MSD on the
-log grid) and the figure --figure BASE(.png, .pdf): Δσ/Δσ(0) against t on log-log and log-lin axes, and the
-MSD/ε². Run with Debian's /usr/bin/python3 (numpy, h5py, matplotlib).
+Writes --csv (one row per run), per-run tables (--tables DIR: t, Δσ/Δσ(0), the slopes, G(t) and the MSD on
+the log grid) and the figure --figure BASE(.png, .pdf): Δσ/Δσ(0) against t on log-log and log-lin axes, the
+local exponent n(t), and the MSD/ε². Run with Debian's /usr/bin/python3 (numpy, h5py, matplotlib).
 """
 import argparse
 import csv
@@ -134,16 +144,21 @@ def merge(segments, valid_steps):
 
 
 def exp_tail_fit(t, y):
-    """y ≈ c + A exp(−t/τ) by least squares, τ on a log grid (linear in c, A): (c, A, τ, rms)."""
-    best = None
-    span = t[-1] - t[0]
-    for tau in np.geomspace(span / 300.0, span * 30.0, 400):
+    """y ≈ c + A exp(−t/τ) by least squares (linear in c, A): τ on a log grid, then refined around the best
+    point to 0.01%. Returns (c, A, τ, rms)."""
+    def fit(tau):
         M = np.column_stack([np.ones_like(t), np.exp(-(t - t[0]) / tau)])
         coef, *_ = np.linalg.lstsq(M, y, rcond=None)
-        rms = float(np.sqrt(np.mean((M @ coef - y) ** 2)))
-        if best is None or rms < best[3]:
-            best = (float(coef[0]), float(coef[1]) * np.exp(t[0] / tau), float(tau), rms)
-    return best
+        return float(np.sqrt(np.mean((M @ coef - y) ** 2))), coef
+
+    span = t[-1] - t[0]
+    taus = np.geomspace(span / 300.0, span * 30.0, 400)
+    for _ in range(3):
+        rms = [fit(tau)[0] for tau in taus]
+        best = taus[int(np.argmin(rms))]
+        taus = np.geomspace(best / (taus[1] / taus[0]), best * (taus[1] / taus[0]), 41)
+    rms, coef = fit(best)
+    return float(coef[0]), float(coef[1]) * np.exp(t[0] / best), float(best), rms
 
 
 def log_grid(t, y, per_decade, t_min):
@@ -295,6 +310,7 @@ def analyse(label, segments, args):
         "rms_power": pl.get("rms_pl", NAN), "rms_log": pl.get("rms_log", NAN),
         "pl_window_lo": reg["window"][0], "pl_window_hi": reg["window"][1],
         "tau_tail": rel["tau_L"], "tail_window_lo": t[-1] / 10.0, "tail_amp_rel": rel["A_L"] / d0,
+        "tail_is_lower_bound": bool(t[-1] < 8.0 * rel["tau_L"]),  # fit window shorter than 0.9·8 τ: σ∞ biased
         "sigma_inf": rel["s_inf"], "noise_floor_rel": floor / d0, "t_measurable": t_meas,
         "overlap_mismatch_rel": overlap_mismatch(overlap, t, d, floor),
         "msd_end_per_eps2": float(msd[-1]) / base.eps ** 2 if base.eps else NAN,
@@ -324,7 +340,8 @@ def control_drift(segments, args):
 def linearity(results):
     """Pairs of runs on one packing with different ε: the response per unit step, R(t) = −(σ_xx(t) − σ_xx(0⁻))/ε
     (no σ∞ needed), of the one against the other, relative to the relaxing part R(0⁺) − R(∞) of the larger
-    step; its maximum over the times both runs cover, and that of Δσ/ε (each with its own σ∞)."""
+    step; its maximum over the times both runs cover, and that of Δσ/ε (each with its own σ∞, so only for
+    runs of the same duration)."""
     rows = []
     for a in range(len(results)):
         for b in range(a + 1, len(results)):
@@ -339,6 +356,8 @@ def linearity(results):
             relax = abs(rb[0]["delta_sigma0"] / eb)
             (_, da), (_, db) = ra[4], rb[4]
             kk = k & (da > 3 * ra[0]["noise_floor_abs"])
+            if ra[0]["T_end"] != rb[0]["T_end"]:  # each σ∞ comes from its own last decade: not comparable
+                kk = np.zeros_like(kk)
             rel = np.abs((da[kk] / ea) / (np.interp(ta[kk], tb, db) / eb) - 1.0)
             rows.append({"run_a": ra[0]["label"], "run_b": rb[0]["label"], "eps_a": ea, "eps_b": eb,
                          "jump_per_eps_ratio": ra[0]["sigma_jump"] / rb[0]["sigma_jump"] * eb / ea,
@@ -355,7 +374,7 @@ def write_csv(path, rows):
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
         for r in rows:
-            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+            w.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in r.items()})
 
 
 def write_table(path, table, frames):
@@ -371,19 +390,22 @@ def write_table(path, table, frames):
 
 
 def draw(base, results, controls):
+    """2×2: Δσ/Δσ(0⁺) log-log (dashed: power-law fits; dotted: an ε = 0 run's drift), log-lin, the local
+    exponent n(t) = −d ln Δσ/d ln t, and the non-affine MSD/ε²."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4.6))
+    fig, axes = plt.subplots(2, 2, figsize=(13, 9.5))
+    ax = axes.ravel()
     for k, (row, table, series, frames, *_) in enumerate(results):
         c = f"C{k % 10}"
         t, d = series
         m = (t > 0) & (d > 3 * row["noise_floor_rel"])
-        lab = f"{row['label']}: P={row['P']:g}, s{row['packing_seed']}, ε={row['eps_xx']:g}"
-        ax[0].loglog(t[m], d[m], color=c, lw=1.2, label=lab)
-        ax[1].semilogx(t[t > 0], d[t > 0], color=c, lw=1.2)
+        ax[0].loglog(t[m], d[m], color=c, lw=1.2, label=f"{row['label']}")
+        ax[1].semilogx(t[t > 0], d[t > 0], color=c, lw=1.2, label=f"{row['label']}")
+        ax[2].semilogx(table["t"], table["n_local"], color=c, lw=1.0)
         ft, msd = frames
-        ax[2].loglog(ft[1:], msd[1:] / row["eps_xx"] ** 2, "o-", ms=2.5, color=c, lw=1)
+        ax[3].loglog(ft[1:], msd[1:] / row["eps_xx"] ** 2, "o-", ms=2.5, color=c, lw=1)
         if row["power_n"] == row["power_n"]:
             tw = np.geomspace(row["pl_window_lo"], row["pl_window_hi"], 20)
             amp = np.interp(np.log(tw[0]), np.log(table["t"]), np.log(table["d_rel"]))
@@ -393,17 +415,19 @@ def draw(base, results, controls):
         if ref:
             m = t > 0
             ax[0].loglog(t[m], np.abs(d[m]) / ref[0]["delta_sigma0"], ":", color="0.4", lw=1,
-                         label=f"|drift| at ε = 0, {os.path.basename(packing)} (per Δσ(0⁺) of ε = {ref[0]['eps_xx']:g})")
-            ax[2].loglog(ft[1:], msd[1:] / ref[0]["eps_xx"] ** 2, ":", color="0.4", lw=1)
-    ax[0].set(xlabel="t [t_0]", ylabel="Δσ_xx(t)/Δσ_xx(0⁺)", title="relaxation (log-log; dashed: power-law fits)")
-    ax[1].set(xlabel="t [t_0]", ylabel="Δσ_xx(t)/Δσ_xx(0⁺)", title="relaxation (log-lin)")
+                         label=f"|drift|, ε = 0 ({ref[0]['label']}'s packing, per its Δσ(0⁺))")
+            ax[3].loglog(ft[1:], msd[1:] / ref[0]["eps_xx"] ** 2, ":", color="0.4", lw=1)
+    ax[0].set(xlabel="t [t_0]", ylabel="Δσ_xx(t)/Δσ_xx(0⁺)", title="relaxation (dashed: power-law fits)")
+    ax[1].set(xlabel="t [t_0]", ylabel="Δσ_xx(t)/Δσ_xx(0⁺)", title="relaxation, log-lin")
     ax[1].axhline(0, color="0.6", lw=0.6)
-    ax[2].set(xlabel="t [t_0]", ylabel="⟨|r(t) − r(0⁺)|²⟩ / ε² [d_p²]", title="non-affine MSD")
-    ax[0].legend(fontsize=7)
+    ax[2].set(xlabel="t [t_0]", ylabel="n(t) = −d ln Δσ / d ln t", title="local exponent", ylim=(0, 3))
+    ax[3].set(xlabel="t [t_0]", ylabel="⟨|r(t) − r(0⁺)|²⟩ / ε² [d_p²]", title="non-affine MSD (dotted: ε = 0 drift)")
+    h, lab = ax[0].get_legend_handles_labels()
+    ax[1].legend(h, lab, fontsize=7, loc="upper right")
     fig.tight_layout()
     os.makedirs(os.path.dirname(base) or ".", exist_ok=True)
     for ext in (".png", ".pdf"):
-        fig.savefig(base + ext, dpi=130)
+        fig.savefig(base + ext, dpi=120)
 
 
 def chain(legs):

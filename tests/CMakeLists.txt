@@ -141,3 +141,8 @@ endif()
 add_test(NAME python_plots COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plots.py)
 set_tests_properties(python_plots PROPERTIES LABELS python TIMEOUT 600 COST 40
                      ENVIRONMENT "MPLBACKEND=Agg;HDF5_USE_FILE_LOCKING=FALSE")
+
+# --- scripts/relaxation.py on synthetic fixed-cell trajectories with known relaxation laws ---
+add_test(NAME python_relaxation COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_relaxation.py)
+set_tests_properties(python_relaxation PROPERTIES LABELS python TIMEOUT 300 COST 10
+                     ENVIRONMENT "MPLBACKEND=Agg;HDF5_USE_FILE_LOCKING=FALSE")
