@@ -66,6 +66,8 @@ def the_map(rows, out):
     ax2 = ax.twinx()
     ax2.plot(dc, rise, "s--", color="C3", label=r"$(\epsilon_v^{\rm end}-\epsilon_v^{\min})/|\epsilon_v^{\min}|$")
     ax2.set_ylabel(r"dilation after the $\epsilon_v$ minimum", color="C3")
+    ax.set_ylim(bottom=min(0.0, float(slope.min())))  # both axes from zero: the sizes compare directly
+    ax2.set_ylim(bottom=min(0.0, float(rise.min())))
     ax.axhline(0.0, color="0.6", lw=0.6)
     lines = ax.get_lines()[:1] + ax2.get_lines()
     ax.legend(lines, [ln.get_label() for ln in lines], fontsize=7, loc="upper center")
