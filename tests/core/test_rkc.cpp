@@ -25,15 +25,7 @@ using ::testing::HasSubstr;
 namespace {
 
 State random_state(int n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-0.2, 1.2);
-  std::normal_distribution<double> g;
-  std::vector<Vector3d> s(n);
-  std::vector<Eigen::Quaterniond> q(n);
-  for (int i = 0; i < n; ++i) {
-    s[i] = creepkit::test::draw_vector3(u, rng);
-    q[i] = creepkit::test::draw_quaternion(g, rng).normalized();
-  }
+  const auto [s, q] = creepkit::test::draw_lattice_grains(n, seed);
   Matrix3d g0;
   g0 << 16.0, 0.8, 0.3, 0.8, 15.0, -0.2, 0.3, -0.2, 17.0;
   return make_state(Cell::from_metric(g0), s, q);

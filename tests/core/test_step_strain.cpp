@@ -21,15 +21,7 @@ using Eigen::Vector3d;
 namespace {
 
 State tilted_state(int n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-0.2, 1.2);
-  std::normal_distribution<double> g;
-  std::vector<Vector3d> s(n);
-  std::vector<Eigen::Quaterniond> q(n);
-  for (int i = 0; i < n; ++i) {
-    s[i] = creepkit::test::draw_vector3(u, rng);
-    q[i] = creepkit::test::draw_quaternion(g, rng).normalized();
-  }
+  const auto [s, q] = creepkit::test::draw_lattice_grains(n, seed);
   Matrix3d h;
   h << 5.0, 0.3, -0.2, 0.1, 4.8, 0.25, -0.15, 0.05, 5.2;  // general, not symmetric
   return make_state(Cell::from_h(h), s, q);

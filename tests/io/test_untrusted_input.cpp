@@ -32,6 +32,20 @@ std::string error_of(const std::filesystem::path& path) {
   return "";
 }
 
+/// The error of `read(path)`, checked to be one printable line; a test failure if the file is read.
+template <class Read>
+std::string read_error(Read read, const std::string& path) {
+  try {
+    read(path);
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    for (char c : m) EXPECT_TRUE(c >= 0x20 && c <= 0x7e) << "printable: " << m;
+    return m;
+  }
+  ADD_FAILURE() << path << " was read";
+  return "";
+}
+
 std::filesystem::path write_text(const std::string& name, const std::string& text) {
   const auto p = temp_path(name);
   std::ofstream(p, std::ios::binary) << text;
@@ -78,36 +92,24 @@ TEST(UntrustedPacking, CorruptParametersLinkIsAnErrorNotACrash) {
   // A real packing with one byte of a /parameters link message changed: libhdf5 1.10 crashed in free()
   // under H5G__dense_iterate when the group was listed in name order.
   const std::string p = kCorpus + "packing/regression_parameters_corrupt_link.h5";
-  try {
-    ck::io::read_packing(p);
-    FAIL() << "the corrupt packing was read";
-  } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr(p + ": /parameters"));
-  }
+  const std::string m = read_error([](const std::string& f) { ck::io::read_packing(f); }, p);
+  EXPECT_THAT(m, HasSubstr(p + ": /parameters"));
 }
 
 TEST(UntrustedPacking, CorruptGlobalHeapObjectOfAStringIsAnErrorNotAnOutOfBoundsCopy) {
   // A packing whose /parameters strings point into a corrupt global heap collection: libhdf5 1.10 copied
   // the object size the collection claims (H5HG_read), out of bounds.
   const std::string p = kCorpus + "packing/regression_global_heap_object_size.h5";
-  try {
-    ck::io::read_packing(p);
-    FAIL() << "the corrupt packing was read";
-  } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr(p + ": /parameters/"));
-    EXPECT_THAT(e.what(), HasSubstr("corrupt global heap object"));
-  }
+  const std::string m = read_error([](const std::string& f) { ck::io::read_packing(f); }, p);
+  EXPECT_THAT(m, HasSubstr(p + ": /parameters/"));
+  EXPECT_THAT(m, HasSubstr("corrupt global heap object"));
 }
 
 TEST(UntrustedCheckpoint, CorruptGlobalHeapObjectOfTheOptionsIsAnError) {
   const std::string p = kCorpus + "checkpoint/regression_global_heap_object_size.ckpt";
-  try {
-    ck::io::read_checkpoint(p);
-    FAIL() << "the corrupt checkpoint was read";
-  } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr(p + ": "));
-    EXPECT_THAT(e.what(), HasSubstr("corrupt global heap object"));
-  }
+  const std::string m = read_error([](const std::string& f) { ck::io::read_checkpoint(f); }, p);
+  EXPECT_THAT(m, HasSubstr(p + ": "));
+  EXPECT_THAT(m, HasSubstr("corrupt global heap object"));
 }
 
 TEST(UntrustedPacking, IntactPackingStillReads) {
@@ -120,24 +122,16 @@ TEST(UntrustedPacking, CorruptStringLengthIsAnErrorNotA2GbAllocation) {
   // A /parameters string whose stored length says 2^31 bytes: libhdf5 1.10 allocated that much before
   // copying the (small) heap object.
   const std::string p = kCorpus + "packing/regression_string_length_2gb.h5";
-  try {
-    ck::io::read_packing(p);
-    FAIL() << "the corrupt packing was read";
-  } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr(p + ": /parameters/"));
-    EXPECT_THAT(e.what(), HasSubstr("corrupt global heap object"));
-  }
+  const std::string m = read_error([](const std::string& f) { ck::io::read_packing(f); }, p);
+  EXPECT_THAT(m, HasSubstr(p + ": /parameters/"));
+  EXPECT_THAT(m, HasSubstr("corrupt global heap object"));
 }
 
 TEST(UntrustedPacking, ChunkClaimingMoreThanTheFileIsAnErrorNotA4GbAllocation) {
   // A packing whose chunk index says one chunk of position/step or time stores 4 GB: libhdf5 1.10 allocated the
   // claimed size before reading it.
   const std::string p = kCorpus + "packing/regression_chunk_4gb.h5";
-  try {
-    ck::io::read_packing(p);
-    FAIL() << "the corrupt packing was read";
-  } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr(p + ": /particles/grains/position/"));
-    EXPECT_THAT(e.what(), HasSubstr(": cannot read"));
-  }
+  const std::string m = read_error([](const std::string& f) { ck::io::read_packing(f); }, p);
+  EXPECT_THAT(m, HasSubstr(p + ": /particles/grains/position/"));
+  EXPECT_THAT(m, HasSubstr(": cannot read"));
 }
