@@ -20,7 +20,7 @@
 // that order instead of sorting them: each family is non-decreasing in k (a positive constant times an
 // increasing power of ten; decimal_multiple rounds an increasing exact product once), so both agree.
 //
-// Units: every time in t_0 (physics.md §5.4). Deterministic: a pure function of the spec.
+// Units: every time in t_0. Deterministic: a pure function of the spec.
 #include "creepkit/core/frame.hpp"
 
 #include <cstddef>
