@@ -34,7 +34,7 @@ def curves(rows, rundir, out):
     for r, c in zip(rows, colours):
         traj = os.path.join(rundir, "dc%g_s%d" % (float(r["D_c"]), int(r["packing_seed"])), "traj.h5")
         tau1 = float(r["tau_1_t0"])
-        label = r"$D_c = %g$ ($\tau_1 = %s\,t_0$)" % (float(r["D_c"]), cp.sci(tau1))
+        label = r"$D_c = %g$, packing %d ($\tau_1 = %s\,t_0$)" % (float(r["D_c"]), int(r["packing_seed"]), cp.sci(tau1))
         for row, name in enumerate(("gamma", "eps_v")):
             t, v = series(traj, name)
             keep = t > 0
