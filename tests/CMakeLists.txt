@@ -151,3 +151,8 @@ set_tests_properties(python_plots PROPERTIES LABELS python TIMEOUT 600 COST 40
 add_test(NAME python_relaxation COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_relaxation.py)
 set_tests_properties(python_relaxation PROPERTIES LABELS python TIMEOUT 300 COST 10
                      ENVIRONMENT "MPLBACKEND=Agg;HDF5_USE_FILE_LOCKING=FALSE")
+
+# --- the D_c map's analysis and figure (scripts/dc-map/analyze_map.py, scripts/plots/dc_map.py) ---
+add_test(NAME python_dc_map COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_dc_map.py)
+set_tests_properties(python_dc_map PROPERTIES LABELS python TIMEOUT 300
+                     ENVIRONMENT "MPLBACKEND=Agg;HDF5_USE_FILE_LOCKING=FALSE")
