@@ -5,7 +5,8 @@ For every run of PLAN.json whose trajectory is complete, and that has not been a
   creepkit-analyze  --frames requested (the 0.1 tau_1 grid to 100 tau_1: S(t), /macro) -> uniform.h5
   creepkit-analyze  --frames log                                                        -> log.h5
   creepkit-analyze  --t-a, --t-b: the frames nearest 20 and 21, 22, 23, 25, 30, 40, 60, 100 tau_1 -> intervals.h5
-  creepkit-fit      uniform.h5 (the creep law, paper Eq. 3, and S = a gamma + b)        -> fit.json
+  creepkit-fit      uniform.h5 (the creep law, paper Eq. 3, and S = a gamma + b over t >= 2 tau_1 of the
+                    schedule, the same window for every run)                            -> fit.json
 then, from the dense series of the trajectory (every 0.1 tau_1 to the end) and its frames' contacts, one
 row per run of OUTDIR/summary.csv (columns below), the dt/2 check (max |gamma - gamma_dt/2| / max gamma
 over the check's span) and the verdicts of scripts/reproduction_checks.py for results 1-3, 7 and 8 on a
@@ -73,9 +74,17 @@ def analyse(bin_dir, d, tau1, t_end):
         nearest = [float(times[int(np.argmin(np.abs(times - x * tau1)))]) for x in (20, 21, 22, 23, 25, 30, 40, 60, 100)]
         run([a, traj, "-o", os.path.join(d, "intervals.h5"), "--t-a", repr(nearest[0]), "--t-b",
              ",".join(repr(x) for x in nearest[1:]), "--threads", "1"])
-    run([os.path.join(bin_dir, "creepkit-fit"), os.path.join(d, "uniform.h5"), "-o", os.path.join(d, "fit.json"),
-         "--allow-unconverged"])
     json.dump({"traj_mtime": mtime}, open(stamp, "w"))
+
+
+def fit(bin_dir, d, tau1):
+    """creepkit-fit, with S = a gamma + b over t >= 2 tau_1 of the schedule (the pilot's), the same window
+    for every run: creepkit-fit counts it in the fitted tau_1, so a first fit gives that tau_1."""
+    f, out = os.path.join(bin_dir, "creepkit-fit"), os.path.join(d, "fit.json")
+    run([f, os.path.join(d, "uniform.h5"), "-o", out, "--allow-unconverged", "--s-from-tau1", "0"])
+    tau1_fit = float(json.load(open(out))["runs"][0]["creep_law"]["tau_1"])
+    s_from = 2.0 * tau1 / tau1_fit if tau1_fit > 0 else 0.0
+    run([f, os.path.join(d, "uniform.h5"), "-o", out, "--allow-unconverged", "--s-from-tau1", repr(s_from)])
 
 
 def series(f, name):
@@ -204,6 +213,7 @@ def main():
         tau1 = float(spec["tau1"]) if "tau1" in spec else float(json.load(open(os.path.join(rundir, spec["tau1_from"])))["tau1"])
         t_end = float(config(d)["duration"])
         analyse(bin_dir, d, tau1, t_end)
+        fit(bin_dir, d, tau1)
         done[spec["name"]] = (spec, tau1)
     rows = []
     for name, (spec, tau1) in done.items():
