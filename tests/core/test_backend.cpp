@@ -1,5 +1,5 @@
 // The simulation-backend layer (dynamics/backend.hpp, builtin_backend.hpp): protocol defaults against
-// physics.md §5.3, and the built-in backend's event stream on a two-grain system (order, exact landing
+// docs/integrators.md, and the built-in backend's event stream on a two-grain system (order, exact landing
 // times, kinds, stop and resume reproducing the uninterrupted stream bit for bit, thread-count invariance).
 #include "creepkit/core/dynamics/builtin_backend.hpp"
 

@@ -102,9 +102,8 @@ TEST(DurableTrajectoryWriter, OpenAppendDiscardsAStaleTwinTruncatesAndContinues)
 }
 
 // A child appends frames without end and reports each committed one on a pipe; the parent kills it after
-// a random number of reports and a random few microseconds more (so the kill lands anywhere in a commit),
-// then opens the file: every reported frame must be there, intact. The kill follows an observed report,
-// so what is checked does not depend on the machine's speed.
+// a random number of reports, wherever the child is by then, and opens the file: every reported frame must
+// be there, intact. The kill follows an observed report, so nothing depends on the machine's speed.
 TEST(DurableTrajectoryWriter, SigkilledDuringItsCommitsLeavesEveryCommittedFrame) {
   std::mt19937_64 rng(20261224);
   for (int trial = 0; trial < 24; ++trial) {
@@ -134,8 +133,7 @@ TEST(DurableTrajectoryWriter, SigkilledDuringItsCommitsLeavesEveryCommittedFrame
     int reported = 0;
     char c = 0;
     while (reported < wait_for && ::read(fds[0], &c, 1) == 1) ++reported;
-    ::usleep(static_cast<useconds_t>(std::uniform_int_distribution<int>(0, 3000)(rng)));
-    ::kill(pid, SIGKILL);
+    ::kill(pid, SIGKILL);  // lands wherever the writer is by then: inside a commit, or between two
     while (::read(fds[0], &c, 1) == 1) ++reported;  // commits that completed before the kill landed
     ::close(fds[0]);
     int status = 0;

@@ -49,8 +49,8 @@ Eigen::Matrix3d applied_stress(double pressure, double sigma_ext);
 /// out.cell_fixed = true.
 void overdamped_rates(const State& state, const Evaluation& ev, const OverdampedParams& params, StateRates& out);
 
-/// H_app = U + P Ω + Ω_0 σ_ext E_xx(g) [Y d_p³]: the Lyapunov function of the creep dynamics
-/// (physics.md §5.1), with E from the start cell h_0 (Green–Lagrange, tension-positive). With a fixed
+/// H_app = U + P Ω + Ω_0 σ_ext E_xx(g) [Y d_p³]: the Lyapunov function
+/// of the creep dynamics, with E from the start cell h_0 (Green–Lagrange, tension-positive). With a fixed
 /// cell it is U plus a constant, so U itself is the Lyapunov function.
 double applied_enthalpy(double energy, const Cell& cell, const Cell& start_cell, const OverdampedParams& params);
 
