@@ -170,7 +170,7 @@ std::int64_t DurableTrajectoryWriter::n_frames() const { return working_->n_fram
 const H5mdLayout& DurableTrajectoryWriter::layout() const { return working_->layout(); }
 
 void DurableTrajectoryWriter::flush() {
-  if (closed_) return;
+  if (closed_ || pending_.empty()) return;  // `path` already holds everything (a frame commits itself)
   commit();
 }
 

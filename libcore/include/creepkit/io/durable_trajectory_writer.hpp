@@ -70,7 +70,8 @@ class DurableTrajectoryWriter {
   const H5mdLayout& layout() const;
   const std::filesystem::path& path() const { return path_; }
 
-  /// Commits: after it returns, `path` holds everything appended so far.
+  /// Commits what was appended since the last commit, if anything: after it returns, `path` holds
+  /// everything appended so far.
   void flush();
   /// Sets complete = 1, commits, closes both twins and deletes the twin. A second close() is a no-op.
   void close();
