@@ -152,3 +152,29 @@ TEST(UntrustedPacking, ChunkClaimingMoreThanTheFileIsAnErrorNotA4GbAllocation) {
   EXPECT_THAT(m, HasSubstr(p + ": /particles/grains/position/"));
   EXPECT_THAT(m, HasSubstr(": cannot read"));
 }
+
+TEST(UntrustedTrajectory, UnfilteredChunkStoringFewerBytesThanItHoldsIsAnErrorNotAHeapOverflow) {
+  // The chunk index says a chunk of position/value (48 bytes, unfiltered) stores 45: libhdf5 1.10 allocated
+  // the stored size and copied the chunk's 48 bytes into it.
+  for (const char* name : {"regression_chunk_read_heap_overflow_1.h5md", "regression_chunk_read_heap_overflow_2.h5md"}) {
+    const std::string p = kCorpus + "h5md_trajectory/" + name;
+    EXPECT_THAT(error_of(p), HasSubstr(p + ": /particles/")) << name;
+  }
+}
+
+TEST(UntrustedTrajectory, ChunkRecordOutsideTheFileIsAnErrorNotA4GbAllocation) {
+  // A chunk record of box/edges/value claiming 2^32 - 57 344 bytes at an address inside the file: its end
+  // lies outside, and libhdf5 1.10 allocated the claimed size before reading it.
+  for (const char* name : {"regression_chunk_read_4gb_1.h5md", "regression_chunk_read_4gb_2.h5md"}) {
+    const std::string p = kCorpus + "h5md_trajectory/" + name;
+    EXPECT_THAT(error_of(p), HasSubstr(p + ": ")) << name;
+  }
+}
+
+TEST(UntrustedTrajectory, LocalHeapClaimingMoreThanTheFileIsAnErrorBeforeANameLookup) {
+  // The root group's local heap (an old-style group's link names) claims a data segment of 2^64 - 1
+  // bytes: libhdf5 1.10 copied a negative size inside H5Lexists.
+  const std::string p = kCorpus + "h5md_trajectory/regression_local_heap_negative_size.h5md";
+  const std::string m = error_of(p);
+  EXPECT_THAT(m, HasSubstr(p + ": group /: its local heap"));
+}

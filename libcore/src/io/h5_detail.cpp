@@ -1,5 +1,6 @@
 #include "h5_detail.hpp"
 
+#include "h5_group_heap.hpp"
 #include "h5_vlen_check.hpp"
 
 #include <algorithm>
@@ -131,7 +132,21 @@ H5Id create_file(const std::filesystem::path& path) {
   return H5Id(f);
 }
 
+namespace {
+
+/// The path libhdf5 knows an open object by ("/" for a file), cut to a printable excerpt.
+std::string object_name(hid_t obj) {
+  const ssize_t len = H5Iget_name(obj, nullptr, 0);
+  if (len <= 0 || len > 4096) return "/";
+  std::string name(static_cast<std::size_t>(len), '\0');
+  H5Iget_name(obj, name.data(), name.size() + 1);
+  return core::excerpt(name);
+}
+
+}  // namespace
+
 bool exists(hid_t loc, const std::string& path) {
+  check_group_heap(loc, object_name(loc));
   std::size_t pos = (!path.empty() && path[0] == '/') ? 1 : 0;
   while (pos < path.size()) {
     std::size_t next = path.find('/', pos);
@@ -140,6 +155,11 @@ bool exists(hid_t loc, const std::string& path) {
       const std::string prefix = path.substr(0, next);
       if (H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
       if (H5Oexists_by_name(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+      // The next name is looked up in this group's local heap (if it is an old-style group): check it
+      // first, and the last group's too, which the caller will list or look names up in.
+      H5Id obj(H5Oopen(loc, prefix.c_str(), H5P_DEFAULT));
+      if (!obj.valid()) return false;
+      check_group_heap(obj.get(), prefix);
     }
     pos = next + 1;
   }
@@ -392,26 +412,57 @@ void write_rows(hid_t dset, hid_t memtype, const void* buf, hsize_t start, hsize
   check(H5Dwrite(dset, memtype, ms.get(), fs.get(), H5P_DEFAULT, buf), "H5Dwrite");
 }
 
+namespace {
+
+/// Reads the chunk dimensions into `chunk` (sized to the rank) and returns them times the value size, or 0
+/// if they cannot be read, are zero, or exceed read_limit_bytes.
+std::uint64_t chunk_byte_size(hid_t dset, hid_t dcpl, std::vector<hsize_t>& chunk) {
+  H5Id type(H5Dget_type(dset));
+  const std::uint64_t limit = read_limit_bytes(dset);
+  std::uint64_t bytes = type.valid() ? H5Tget_size(type.get()) : 0;
+  if (bytes == 0 || H5Pget_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()) !=
+                        static_cast<int>(chunk.size()))
+    return 0;
+  for (hsize_t c : chunk) {
+    if (c == 0 || bytes > limit / c) return 0;
+    bytes *= c;
+  }
+  return bytes;
+}
+
+/// The record of the chunk at `offset` as the chunk index holds it: it lies inside the file, and an
+/// unfiltered chunk stores exactly `chunk_bytes` (libhdf5 allocates the stored size and copies the chunk's
+/// byte size into it). An unallocated chunk (no address, read as the fill value) fits.
+bool chunk_record_fits(hid_t dset, const hsize_t* offset, std::uint64_t chunk_bytes, int n_filters,
+                       hsize_t file_bytes) {
+  unsigned filter_mask = 0;
+  haddr_t addr = HADDR_UNDEF;
+  hsize_t stored = 0;
+  if (H5Dget_chunk_info_by_coord(dset, offset, &filter_mask, &addr, &stored) < 0) return false;
+  if (addr == HADDR_UNDEF) return stored == 0;
+  if (addr > file_bytes || stored > file_bytes - addr) return false;
+  const unsigned all_skipped = n_filters >= 32 ? ~0u : (1u << n_filters) - 1u;
+  const bool unfiltered = n_filters == 0 || (filter_mask & all_skipped) == all_skipped;
+  return !unfiltered || stored == chunk_bytes;
+}
+
+}  // namespace
+
 bool chunks_fit(hid_t dset, hsize_t first_row, hsize_t n_rows) {
   H5Id dcpl(H5Dget_create_plist(dset));
   if (!dcpl.valid()) return false;
   if (H5Pget_layout(dcpl.get()) != H5D_CHUNKED || n_rows == 0) return true;
   const std::vector<hsize_t> d = dims(dset);
+  if (d.empty()) return false;
   std::vector<hsize_t> chunk(d.size(), 1);
-  if (d.empty() || H5Pget_chunk(dcpl.get(), static_cast<int>(d.size()), chunk.data()) != static_cast<int>(d.size())) return false;
   // libhdf5 allocates a whole chunk (its dimensions, not the dataset's, times the value size) to read a
   // part of one or to decompress it: a chunk no file of this size can fill is corrupt.
-  H5Id type(H5Dget_type(dset));
-  const std::uint64_t limit = read_limit_bytes(dset);
-  std::uint64_t chunk_bytes = type.valid() ? H5Tget_size(type.get()) : 0;
-  if (chunk_bytes == 0) return false;
-  for (hsize_t c : chunk) {
-    if (c == 0 || chunk_bytes > limit / c) return false;
-    chunk_bytes *= c;
-  }
+  const std::uint64_t chunk_bytes = chunk_byte_size(dset, dcpl.get(), chunk);
+  const int n_filters = H5Pget_nfilters(dcpl.get());
   H5Id file(H5Iget_file_id(dset));
   hsize_t file_bytes = 0;
-  if (!file.valid() || H5Fget_filesize(file.get(), &file_bytes) < 0) return false;
+  if (chunk_bytes == 0 || n_filters < 0 || !file.valid() || H5Fget_filesize(file.get(), &file_bytes) < 0)
+    return false;
   // Every chunk the rows touch: first index along the rows, every index along the trailing dimensions.
   std::vector<hsize_t> at(d.size(), 0), first(d.size(), 0), last(d.size(), 0);
   first[0] = first_row / chunk[0];
@@ -421,10 +472,9 @@ bool chunks_fit(hid_t dset, hsize_t first_row, hsize_t n_rows) {
   for (std::size_t visited = 0; visited < (std::size_t{1} << 20); ++visited) {
     std::vector<hsize_t> offset(d.size());
     for (std::size_t a = 0; a < d.size(); ++a) offset[a] = at[a] * chunk[a];
-    hsize_t stored = 0;
     // A chunk the index cannot look up is as corrupt as one claiming more than the file: libhdf5 reads the
     // chunk's record (its stored size, up to 4 GB) on its own path and allocates that size first.
-    if (H5Dget_chunk_storage_size(dset, offset.data(), &stored) < 0 || stored > file_bytes) return false;
+    if (!chunk_record_fits(dset, offset.data(), chunk_bytes, n_filters, file_bytes)) return false;
     std::size_t a = d.size();
     while (a-- > 0) {
       if (at[a] < last[a]) {
@@ -437,7 +487,6 @@ bool chunks_fit(hid_t dset, hsize_t first_row, hsize_t n_rows) {
   }
   return true;  // more than 2^20 chunks per read: the rest is left to libhdf5
 }
-
 bool all_chunks_fit(hid_t dset) {
   const std::vector<hsize_t> d = dims(dset);
   return d.empty() || chunks_fit(dset, 0, d[0]);

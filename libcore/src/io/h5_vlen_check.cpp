@@ -1,9 +1,9 @@
 #include "h5_vlen_check.hpp"
 
 #include "h5_detail.hpp"
+#include "h5_file_view.hpp"
 
 #include <cstdint>
-#include <fstream>
 #include <map>
 #include <stdexcept>
 #include <vector>
@@ -12,35 +12,14 @@ namespace creepkit::io::detail {
 
 namespace {
 
-/// Little-endian unsigned integer of `n` bytes at p.
-std::uint64_t le(const unsigned char* p, std::size_t n) {
-  std::uint64_t v = 0;
-  for (std::size_t k = n; k-- > 0;) v = (v << 8) | p[k];
-  return v;
-}
-
-struct FileView {
-  std::ifstream in;
-  std::uint64_t size = 0, base = 0;
-  std::size_t addr_bytes = 8, length_bytes = 8;
-
-  bool read(std::uint64_t at, std::size_t n, std::vector<unsigned char>& out) {
-    if (at > size || n > size - at) return false;
-    out.resize(n);
-    in.seekg(static_cast<std::streamoff>(at));
-    in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(n));
-    return static_cast<std::size_t>(in.gcount()) == n;
-  }
-};
-
 /// Object index → size of one global-heap collection, parsed as libhdf5's H5HG__cache_heap_deserialize
 /// does (a later object with the same index replaces an earlier one). Empty on a corrupt collection.
 std::map<std::uint64_t, std::uint64_t> collection_objects(FileView& f, std::uint64_t addr) {
   std::vector<unsigned char> b;
   const std::size_t head = 8 + f.length_bytes;
-  if (!f.read(f.base + addr, head, b) || b[0] != 'G' || b[1] != 'C' || b[2] != 'O' || b[3] != 'L' || b[4] != 1) return {};
+  if (!f.read_addr(addr, head, b) || b[0] != 'G' || b[1] != 'C' || b[2] != 'O' || b[3] != 'L' || b[4] != 1) return {};
   const std::uint64_t size = le(&b[8], f.length_bytes);
-  if (size < head || !f.read(f.base + addr, size, b)) return {};
+  if (size < head || !f.read_addr(addr, size, b)) return {};
   std::map<std::uint64_t, std::uint64_t> objects;
   const std::size_t obj_head = 8 + f.length_bytes;
   std::uint64_t p = head;
@@ -54,25 +33,6 @@ std::map<std::uint64_t, std::uint64_t> collection_objects(FileView& f, std::uint
   }
   objects[0] = 0;  // marks a parsed collection (index 0 is free space, never an element's object)
   return objects;
-}
-
-FileView open_view(hid_t dset, const std::string& where) {
-  H5Id file(H5Iget_file_id(dset));
-  H5Id fcpl(file.valid() ? H5Fget_create_plist(file.get()) : H5I_INVALID_HID);
-  FileView v;
-  hsize_t ub = 0, fsize = 0;
-  const ssize_t len = file.valid() ? H5Fget_name(file.get(), nullptr, 0) : -1;
-  if (!fcpl.valid() || len <= 0 || H5Pget_sizes(fcpl.get(), &v.addr_bytes, &v.length_bytes) < 0 ||
-      H5Pget_userblock(fcpl.get(), &ub) < 0 || H5Fget_filesize(file.get(), &fsize) < 0 || v.addr_bytes > 8 ||
-      v.length_bytes > 8)
-    throw std::runtime_error(where + ": cannot read the file's layout (corrupt file?)");
-  std::string name(static_cast<std::size_t>(len), '\0');
-  H5Fget_name(file.get(), name.data(), name.size() + 1);
-  v.in.open(name, std::ios::binary);
-  v.size = fsize;
-  v.base = ub;
-  if (!v.in) throw std::runtime_error(where + ": cannot reopen the file to check its strings");
-  return v;
 }
 
 }  // namespace
