@@ -147,7 +147,8 @@ int main(int argc, char** argv) {
         ("sigma-ext", po::value<double>(&sigma_ext),
          "uniaxial compressive stress along x [Y], on at t = 0+ (required unless --fixed-cell; must then be 0)")  //
         ("duration", po::value<double>(&duration)->required(), "simulated time [t_0]")                  //
-        ("mode", po::value<std::string>(&mode_name)->default_value("B"), "dissipation: B (Cartesian, production) | A (paper-literal lattice)")  //
+        ("mode", po::value<std::string>(&mode_name)->default_value("B"), "dissipation: B or cartesian-drag (drag on the Cartesian non-affine velocity, production) | A or "
+         "lattice-drag (drag on the lattice velocity, paper-literal)")  //
         ("dt", po::value<double>(&dt)->default_value(0.0), "time step [t_0]; 0 = 0.25 D_g/(mu k_ref) (docs/model.md §5.3)")  //
         ("integrator", po::value<std::string>(&integrator)->default_value("heun"), integrator_help.c_str())  //
         ("D-g", po::value<double>(&D_g)->default_value(1.0), "translational dissipation constant")        //

@@ -300,8 +300,10 @@ inline StudyConfig parse_study_config(const std::filesystem::path& file) {
     g.observables_every = s.number("observables_every", 0.0, 0.0, kInf, "tau_1");
     g.max_steps_per_tau1 = s.number("max_steps_per_tau1", g.max_steps_per_tau1, 1.0, kInf, "steps");
     g.D_c = s.number("D_c", 1.0, 0.0, kInf, "", true);
-    g.mode = s.text("mode", "B");
-    if (g.mode != "A" && g.mode != "B") s.fail("mode", g.mode, "expected A | B");
+    g.mode = s.text("mode", "B");  // passed to creepkit-creep --mode as the letter its files store
+    if (g.mode == "lattice-drag") g.mode = "A";
+    if (g.mode == "cartesian-drag") g.mode = "B";
+    if (g.mode != "A" && g.mode != "B") s.fail("mode", g.mode, "expected A | B | lattice-drag | cartesian-drag");
     g.dt = s.number("dt", 0.0, 0.0, kInf, "t_0");
     g.integrator = s.text("integrator", "");
     g.analysis_t_a = s.number("analysis_t_a", g.analysis_t_a, 0.0, kInf, "tau_1");

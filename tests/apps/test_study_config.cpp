@@ -98,6 +98,15 @@ TEST(StudyConfig, SeedsJamOnlyGroupAndSensitivityParse) {
   ASSERT_TRUE(c.groups[2].tau1.has_value());
   EXPECT_DOUBLE_EQ(*c.groups[2].tau1, 250.0);
   EXPECT_TRUE(c.groups[2].dt_check);
+  EXPECT_EQ(c.groups[2].mode, "B");  // the default
+}
+
+// The long mode names reach creepkit-creep as the letters its files store.
+TEST(StudyConfig, LongDissipationModeNamesBecomeTheirLetters) {
+  const fs::path d = creepkit::test::fresh_dir("study", "mode");
+  EXPECT_EQ(study::parse_study_config(write_file(d / "a.ini", group_text("mode = lattice-drag\n"))).groups[0].mode, "A");
+  EXPECT_EQ(study::parse_study_config(write_file(d / "b.ini", group_text("mode = cartesian-drag\n"))).groups[0].mode, "B");
+  EXPECT_EQ(study::parse_study_config(write_file(d / "c.ini", group_text("mode = A\n"))).groups[0].mode, "A");
 }
 
 TEST(StudyConfig, ErrorsNameTheFileSectionKeyAndAllowedRange) {
@@ -123,6 +132,8 @@ TEST(StudyConfig, ErrorsNameTheFileSectionKeyAndAllowedRange) {
   const fs::path j = write_file(d / "j.ini", group_text("sensitivity = dc:2\n"));
   EXPECT_THAT(error_of(j), HasSubstr("[g1] sensitivity = dc:2: dc:F needs a factor F in (0, 1]"));
   EXPECT_THAT(error_of(d / "missing.ini"), HasSubstr((d / "missing.ini").string() + ": cannot open file"));
+  const fs::path m = write_file(d / "m.ini", group_text("mode = C\n"));
+  EXPECT_THAT(error_of(m), HasSubstr("[g1] mode = C: expected A | B | lattice-drag | cartesian-drag"));
   const fs::path k = write_file(d / "k.ini", "[g]\npressure = 1e-3\npackings = " + creepkit::test::kSmallPacking + "\nsigma_ext = 1e-5\n");
   EXPECT_THAT(error_of(k), HasSubstr("[g] pilot_duration = : missing"));
 }

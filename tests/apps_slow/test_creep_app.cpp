@@ -184,6 +184,24 @@ TEST(CreepApp, ResumeRefusesChangedOptions) {
   EXPECT_THAT(msg, ::testing::HasSubstr("option sigma_ext"));
 }
 
+// --mode takes the long names too; the run stores the letter it has always stored, so a run started with
+// a long name resumes under the letter and the other way round.
+TEST(CreepApp, LongModeNamesStoreTheLetterAndResumeUnderIt) {
+  const fs::path d = creepkit::test::scratch_dir("creep");
+  auto args = base_args(d / "m.h5", 1e-2 * kP, 60);
+  auto first = args;
+  first.insert(first.end(), {"--mode", "cartesian-drag", "--stop-at-step", "40"});
+  ASSERT_EQ(run(first), 3);
+  EXPECT_EQ(io::read_checkpoint(d / "m.h5.ckpt").options.at("mode").get<std::string>(), "B");
+  auto again = args;
+  again.insert(again.end(), {"--mode", "B", "--resume"});
+  ASSERT_EQ(run(again), 0);
+  auto lattice = base_args(d / "a.h5", 1e-2 * kP, 1);
+  lattice.insert(lattice.end(), {"--mode", "lattice-drag"});
+  ASSERT_EQ(run(lattice), 0);
+  EXPECT_EQ(io::read_checkpoint(d / "a.h5.ckpt").options.at("mode").get<std::string>(), "A");
+}
+
 // The last frame (t = 100) and a dense-series entry (t = 100) share a step: resuming from the checkpoint
 // taken there must not append that entry a second time (truncate_to_frames keeps it).
 TEST(CreepApp, ResumeDoesNotDuplicateTheSeriesEntryAtTheLastFrame) {

@@ -34,7 +34,7 @@ TEST(CreepProtocolDefaults, FollowPhysicsSectionFiveThree) {
   EXPECT_DOUBLE_EQ(b.dt, 0.25 * 2.0 / 0.48714);          // Mode B: μ = 1
   EXPECT_DOUBLE_EQ(b.D_r, 2.0 * 1.0 * 1.0);              // D_g d_p², d_p = 1
   EXPECT_DOUBLE_EQ(b.frames_log_from, 10.0 * b.dt);
-  p.mode = DissipationMode::kA;
+  p.mode = DissipationMode::kLatticeDrag;
   const CreepProtocol a = resolve_creep_protocol(p, m, cell);
   EXPECT_DOUBLE_EQ(a.dt, 0.25 * 2.0 / (16.0 * 0.48714));  // Mode A: μ = λ_max(g) = 4²
   EXPECT_DOUBLE_EQ(a.D_r, 2.0);

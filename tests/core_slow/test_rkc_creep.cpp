@@ -61,7 +61,7 @@ const State& packing() { return packing_and_report().state; }
 
 OverdampedParams creep_params() {
   OverdampedParams p;
-  p.mode = DissipationMode::kB;
+  p.mode = DissipationMode::kCartesianDrag;
   p.D_g = 1.0;
   p.D_r = 1.0;  // D_g d_p², d_p = 1
   p.D_c = 1.0;

@@ -25,7 +25,7 @@ io::CreepParameters sample_run() {
   c.sigma_ext = 1e-6;
   c.pressure = 1e-4;
   c.duration = 2000.0;
-  c.mode = core::DissipationMode::kB;
+  c.mode = core::DissipationMode::kCartesianDrag;
   c.dt = 0.5;
   c.D_g = 1.0;
   c.D_r = 1.0;
@@ -74,7 +74,7 @@ TEST(CreepParameters, RoundTripsThroughJsonAndAnH5mdFile) {
   const io::CreepParameters p = sample_run();
   expect_same(io::creep_parameters_from_json(json{{"creep", io::to_json(p)}}), p);
   io::CreepParameters a = p;
-  a.protocol.mode = core::DissipationMode::kA;
+  a.protocol.mode = core::DissipationMode::kLatticeDrag;
   a.protocol.frames_at.clear();
   a.sigma_int_before_step.reset();
   EXPECT_EQ(io::to_json(a)["t_0"], "D_g/(Y d_p^3)");
@@ -110,13 +110,33 @@ TEST(CreepParameters, AnOlderBlockReadsWithTheDefaultsOfTheKeysAddedSince) {
   EXPECT_FALSE(p.protocol.fixed_cell);
   EXPECT_EQ(p.protocol.step_strain_xx, 0.0);
   EXPECT_EQ(p.protocol.frames_every_until, 0.0);
-  EXPECT_EQ(p.protocol.mode, core::DissipationMode::kA);
+  EXPECT_EQ(p.protocol.mode, core::DissipationMode::kLatticeDrag);
   EXPECT_EQ(p.protocol.frames_per_decade, 10);
   json bad = old;
   bad["creep"].erase("dt");
   EXPECT_THAT([&] { (void)io::creep_parameters_from_json(bad); },
               ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("/parameters/creep/dt: missing")));
   EXPECT_THROW((void)io::creep_parameters_from_json(json{{"pressure", 1.0}}), std::runtime_error);
+}
+
+// Mode A / Mode B: files keep the letters they have always stored ("A", "B"), and every spelling a file or
+// the command line may hold reads back to the same mode; anything else is refused with the accepted names.
+TEST(CreepParameters, DissipationModesStoreTheirLettersAndReadEverySpelling) {
+  EXPECT_EQ(io::dissipation_mode_name(core::DissipationMode::kLatticeDrag), "A");
+  EXPECT_EQ(io::dissipation_mode_name(core::DissipationMode::kCartesianDrag), "B");
+  for (const char* a : {"A", "a", "lattice-drag"}) EXPECT_EQ(core::parse_dissipation_mode(a), core::DissipationMode::kLatticeDrag) << a;
+  for (const char* b : {"B", "b", "cartesian-drag"})
+    EXPECT_EQ(core::parse_dissipation_mode(b), core::DissipationMode::kCartesianDrag) << b;
+  for (const char* bad : {"", "C", "AB", "Lattice-Drag", "lattice", " B"})
+    EXPECT_THAT([&] { (void)core::parse_dissipation_mode(bad); },
+                ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("cartesian-drag"))) << bad;
+  io::CreepParameters p = sample_run();
+  json block = io::to_json(p);
+  EXPECT_EQ(block["mode"], "B");
+  block["mode"] = "b";
+  const io::CreepParameters lower = io::creep_parameters_from_json(json{{"creep", block}});
+  EXPECT_EQ(lower.protocol.mode, core::DissipationMode::kCartesianDrag);
+  EXPECT_EQ(io::creep_run_options(lower)["mode"], "B");
 }
 
 TEST(PackingParameters, TheCommittedPackingsParseToTheirModel) {

@@ -74,14 +74,14 @@ void CreepProtocol::validate() const {
 
 double default_time_step(const CreepProtocol& protocol, const ContactModel& model, const Cell& start_cell) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(start_cell.metric());
-  const double mu = protocol.mode == DissipationMode::kB ? 1.0 : es.eigenvalues().maxCoeff();
+  const double mu = protocol.mode == DissipationMode::kCartesianDrag ? 1.0 : es.eigenvalues().maxCoeff();
   return 0.25 * protocol.D_g / (mu * kRefStiffness * model.law.modulus);
 }
 
 CreepProtocol resolve_creep_protocol(CreepProtocol p, const ContactModel& model, const Cell& start_cell) {
   model.validate();
   const double dp = 2.0 * model.shapes[0].inradius();
-  if (!(p.D_r > 0.0)) p.D_r = p.mode == DissipationMode::kB ? p.D_g * dp * dp : p.D_g;
+  if (!(p.D_r > 0.0)) p.D_r = p.mode == DissipationMode::kCartesianDrag ? p.D_g * dp * dp : p.D_g;
   if (!(p.dt > 0.0)) p.dt = default_time_step(p, model, start_cell);
   if (!(p.frames_log_from > 0.0)) p.frames_log_from = 10.0 * p.dt;
   p.validate();

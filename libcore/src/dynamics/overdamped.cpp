@@ -17,9 +17,10 @@ std::string num12(double x) { return format_number(x, 12); }
 }  // namespace
 
 DissipationMode parse_dissipation_mode(const std::string& name) {
-  if (name == "A" || name == "a") return DissipationMode::kA;
-  if (name == "B" || name == "b") return DissipationMode::kB;
-  throw std::invalid_argument("dissipation mode '" + excerpt(name) + "': must be A (paper-literal lattice) or B (Cartesian)");
+  if (name == "A" || name == "a" || name == "lattice-drag") return DissipationMode::kLatticeDrag;
+  if (name == "B" || name == "b" || name == "cartesian-drag") return DissipationMode::kCartesianDrag;
+  throw std::invalid_argument("dissipation mode '" + excerpt(name) +
+                              "': must be A or lattice-drag (paper-literal) or B or cartesian-drag (production)");
 }
 
 void OverdampedParams::validate() const {
@@ -49,11 +50,11 @@ void overdamped_rates(const State& x, const Evaluation& ev, const OverdampedPara
   out.omega.resize(x.size());
   const Eigen::Matrix3d& h = x.cell.h();
   const Eigen::Matrix3d& hi = x.cell.h_inv();
-  const bool mode_a = p.mode == DissipationMode::kA;
+  const bool lattice_drag = p.mode == DissipationMode::kLatticeDrag;
   const double inv_dg = 1.0 / p.D_g, inv_dr = 1.0 / p.D_r;
 #pragma omp parallel for schedule(static) if (n >= kParallelMinGrains)
   for (std::int64_t i = 0; i < n; ++i) {
-    out.s_dot[i] = mode_a ? Eigen::Vector3d(h.transpose() * ev.force[i] * inv_dg) : Eigen::Vector3d(hi * ev.force[i] * inv_dg);
+    out.s_dot[i] = lattice_drag ? Eigen::Vector3d(h.transpose() * ev.force[i] * inv_dg) : Eigen::Vector3d(hi * ev.force[i] * inv_dg);
     out.omega[i] = ev.moment[i] * inv_dr;
   }
   out.cell_fixed = p.fixed_cell;

@@ -22,7 +22,9 @@ double number(const nlohmann::json& j, const std::string& key, std::optional<dou
 
 }  // namespace
 
-std::string dissipation_mode_name(core::DissipationMode mode) { return mode == core::DissipationMode::kA ? "A" : "B"; }
+std::string dissipation_mode_name(core::DissipationMode mode) {
+  return mode == core::DissipationMode::kLatticeDrag ? "A" : "B";
+}
 
 nlohmann::json creep_run_options(const CreepParameters& p) {
   const core::CreepProtocol& c = p.protocol;
@@ -49,7 +51,7 @@ nlohmann::json creep_run_options(const CreepParameters& p) {
 nlohmann::json to_json(const CreepParameters& p) {
   nlohmann::json j = creep_run_options(p);
   j["pressure"] = p.protocol.pressure;
-  j["t_0"] = p.protocol.mode == core::DissipationMode::kB ? "D_g/(Y d_p)" : "D_g/(Y d_p^3)";
+  j["t_0"] = p.protocol.mode == core::DissipationMode::kCartesianDrag ? "D_g/(Y d_p)" : "D_g/(Y d_p^3)";
   if (p.sigma_int_before_step) j["sigma_int_before_step"] = *p.sigma_int_before_step;
   return j;
 }

@@ -32,7 +32,8 @@ struct CreepParameters {
   std::optional<std::array<double, 6>> sigma_int_before_step;
 };
 
-/// "A" or "B".
+/// "A" (kLatticeDrag) or "B" (kCartesianDrag): the value stored in /parameters and in checkpoints, read
+/// back by core::parse_dissipation_mode.
 std::string dissipation_mode_name(core::DissipationMode mode);
 
 /// The options that define the run (the keys of the first group above).

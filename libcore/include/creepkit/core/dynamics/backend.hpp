@@ -66,7 +66,7 @@ struct CreepProtocol {
   double sigma_ext = 0.0;        ///< uniaxial compression along x [Y] (finite; ≥ 0 in the paper)
   double pressure = 0.0;         ///< P [Y] (> 0): the packing's jamming pressure
   double duration = 0.0;         ///< T [t_0] (> 0)
-  DissipationMode mode = DissipationMode::kB;
+  DissipationMode mode = DissipationMode::kCartesianDrag;
   double D_g = 1.0;              ///< translational dissipation (> 0)
   double D_r = 0.0;              ///< rotational dissipation; ≤ 0 = D_g d_p² (Mode B) or D_g (Mode A)
   double D_c = 1.0;              ///< cell dissipation (> 0)

@@ -25,13 +25,17 @@
 
 namespace creepkit::core {
 
-enum class DissipationMode { kA, kB };
+/// What the translational drag D_g acts on (docs/model.md §5.1):
+///   kLatticeDrag   (Mode A, paper-literal): the lattice velocity, D_g ṡ_i = hᵀ F_i
+///   kCartesianDrag (Mode B, production):    the Cartesian non-affine velocity, D_g h ṡ_i = F_i
+enum class DissipationMode { kLatticeDrag, kCartesianDrag };
 
-/// "A" | "B" → mode; throws std::invalid_argument otherwise.
+/// "A" | "a" | "lattice-drag" → kLatticeDrag, "B" | "b" | "cartesian-drag" → kCartesianDrag; throws
+/// std::invalid_argument otherwise. Files store "A" / "B" (io::dissipation_mode_name).
 DissipationMode parse_dissipation_mode(const std::string& name);
 
 struct OverdampedParams {
-  DissipationMode mode = DissipationMode::kB;  ///< production default: Mode B (docs/model.md §5.4)
+  DissipationMode mode = DissipationMode::kCartesianDrag;  ///< production default: Mode B (docs/model.md §5.4)
   double D_g = 1.0;        ///< translational dissipation constant (> 0)
   double D_r = 1.0;        ///< rotational dissipation constant (> 0); Mode B default D_g d_p², Mode A D_g
   double D_c = 1.0;        ///< cell dissipation constant (> 0)
