@@ -125,173 +125,215 @@ std::string integrator_list() {
   return s;
 }
 
-}  // namespace
+// The command line.
+struct CreepCli {
+  app::CommonOptions common;
+  std::string packing_path, output, mode_name = "B", frames_at, ckpt_every_s = "10min", ckpt_path, integrator = "heun";
+  double sigma_ext = 0.0, duration = 0.0, dt = 0.0, t_log = 0.0, frames_every = 0.0, every_until = 0.0, obs_every = 0.0, skin = 0.3;
+  double D_g = 1.0, D_r = 0.0, D_c = 1.0;
+  int per_decade = 20;
+  bool resume = false;
+  std::uint64_t stop_at_step = 0;
+  bool no_fsync = false;
+  bool fixed_cell = false;
+  double step_strain = 0.0;
+  po::variables_map vm;
+};
 
-int main(int argc, char** argv) {
-  const std::string app = "creepkit-creep";
-  return app::run_app(app, [&]() {
-    app::CommonOptions common;
-    std::string packing_path, output, mode_name = "B", frames_at, ckpt_every_s = "10min", ckpt_path, integrator = "heun";
-    double sigma_ext = 0.0, duration = 0.0, dt = 0.0, t_log = 0.0, frames_every = 0.0, every_until = 0.0, obs_every = 0.0, skin = 0.3;
-    double D_g = 1.0, D_r = 0.0, D_c = 1.0;
-    int per_decade = 20;
-    bool resume = false;
-    std::uint64_t stop_at_step = 0;
-    bool no_fsync = false;
-    bool fixed_cell = false;
-    double step_strain = 0.0;
-    const std::string integrator_help = "time integrator: " + integrator_list() + " (heun is the reference, docs/model.md §5.2)";
-    po::options_description desc("Options (all times in simulation units t_0 = D_g/(Y d_p) in Mode B; stresses in Y)");
-    desc.add_options()                                                                                      //
-        ("output,o", po::value<std::string>(&output)->required(), "trajectory (creepkit H5MD), appended frame by frame")  //
-        ("sigma-ext", po::value<double>(&sigma_ext),
-         "uniaxial compressive stress along x [Y], on at t = 0+ (required unless --fixed-cell; must then be 0)")  //
-        ("duration", po::value<double>(&duration)->required(), "simulated time [t_0]")                  //
-        ("mode", po::value<std::string>(&mode_name)->default_value("B"), "dissipation: B or cartesian-drag (drag on the Cartesian non-affine velocity, production) | A or "
-         "lattice-drag (drag on the lattice velocity, paper-literal)")  //
-        ("dt", po::value<double>(&dt)->default_value(0.0), "time step [t_0]; 0 = 0.25 D_g/(mu k_ref) (docs/model.md §5.3)")  //
-        ("integrator", po::value<std::string>(&integrator)->default_value("heun"), integrator_help.c_str())  //
-        ("D-g", po::value<double>(&D_g)->default_value(1.0), "translational dissipation constant")        //
-        ("D-r", po::value<double>(&D_r)->default_value(0.0), "rotational dissipation; 0 = D_g d_p^2 (B) or D_g (A)")  //
-        ("D-c", po::value<double>(&D_c)->default_value(1.0), "cell dissipation constant (unused with --fixed-cell)")  //
-        ("fixed-cell", po::bool_switch(&fixed_cell),
-         "keep the cell fixed bit for bit (cell rate 0, D_c and sigma_app unused): grain relaxation only; "
-         "--sigma-ext must be 0 or omitted, since the applied stress acts only through the cell law")  //
-        ("step-strain-xx", po::value<double>(&step_strain)->default_value(0.0),
-         "affine step strain EPS along x at t = 0 (dimensionless, |EPS| < 1): h -> (I + EPS x x) h, lattice "
-         "coordinates and orientations kept; EPS < 0 compresses (raises the compressive-positive sigma_xx)")  //
-        ("frames-log-from", po::value<double>(&t_log)->default_value(0.0), "first log-spaced frame time [t_0]; 0 = 10 dt")  //
-        ("frames-per-decade", po::value<int>(&per_decade)->default_value(20), "log-spaced frames per decade (0 = none)")  //
-        ("frames-every", po::value<double>(&frames_every)->default_value(0.0), "uniform frames every this [t_0] (0 = none)")  //
-        ("frames-every-until", po::value<double>(&every_until)->default_value(0.0),
-         "no uniform frame after this time [t_0] (0 = to the end; log-spaced and requested frames go on)")  //
-        ("frames-at", po::value<std::string>(&frames_at), "frames at these exact times T1,T2,... [t_0]")  //
-        ("observables-every", po::value<double>(&obs_every)->default_value(0.0),
-         "dense macroscopic series every this [t_0] (0 = only at frames)")  //
-        ("checkpoint-every", po::value<std::string>(&ckpt_every_s)->default_value("10min"),
-         "checkpoint interval: wall time (10min, 90s) or steps (5000steps); also on SIGINT/SIGTERM")  //
-        ("checkpoint", po::value<std::string>(&ckpt_path), "checkpoint file (default OUTPUT.ckpt)")  //
-        ("resume", po::bool_switch(&resume), "continue from the checkpoint; refuses changed options")  //
-        ("no-fsync", po::bool_switch(&no_fsync),
-         "commit frames without fsync: a killed run still leaves its last frame, a power cut or OS crash may "
-         "not (faster when frames come every few steps)")  //
-        ("stop-at-step", po::value<std::uint64_t>(&stop_at_step)->default_value(0),
-         "checkpoint and exit with status 3 once this step is reached (0 = run to the end); --resume continues "
-         "bit for bit, and this option is not one the resume compares")  //
-        ("skin", po::value<double>(&skin)->default_value(0.0), "neighbour-list skin [d_p]; 0 = the packing's (else 0.3); smaller where the cell needs (said once)");
-    app::add_common_options(desc, common);
-    po::options_description hidden;
-    hidden.add_options()("packing", po::value<std::string>(&packing_path)->required(), "packing file");
-    po::positional_options_description pos;
-    pos.add("packing", 1);
-    po::variables_map vm;
-    if (!app::parse_command_line(argc, argv, app,
+void add_creep_options(po::options_description& desc, CreepCli& c, const std::string& integrator_help) {
+  desc.add_options()                                                                                      //
+      ("output,o", po::value<std::string>(&c.output)->required(), "trajectory (creepkit H5MD), appended frame by frame")  //
+      ("sigma-ext", po::value<double>(&c.sigma_ext),
+       "uniaxial compressive stress along x [Y], on at t = 0+ (required unless --fixed-cell; must then be 0)")  //
+      ("duration", po::value<double>(&c.duration)->required(), "simulated time [t_0]")                  //
+      ("mode", po::value<std::string>(&c.mode_name)->default_value("B"),
+       "dissipation: B or cartesian-drag (drag on the Cartesian non-affine velocity, production) | A or "
+       "lattice-drag (drag on the lattice velocity, paper-literal)")  //
+      ("dt", po::value<double>(&c.dt)->default_value(0.0), "time step [t_0]; 0 = 0.25 D_g/(mu k_ref) (docs/model.md §5.3)")  //
+      ("integrator", po::value<std::string>(&c.integrator)->default_value("heun"), integrator_help.c_str())  //
+      ("D-g", po::value<double>(&c.D_g)->default_value(1.0), "translational dissipation constant")        //
+      ("D-r", po::value<double>(&c.D_r)->default_value(0.0), "rotational dissipation; 0 = D_g d_p^2 (B) or D_g (A)")  //
+      ("D-c", po::value<double>(&c.D_c)->default_value(1.0), "cell dissipation constant (unused with --fixed-cell)")  //
+      ("fixed-cell", po::bool_switch(&c.fixed_cell),
+       "keep the cell fixed bit for bit (cell rate 0, D_c and sigma_app unused): grain relaxation only; "
+       "--sigma-ext must be 0 or omitted, since the applied stress acts only through the cell law")  //
+      ("step-strain-xx", po::value<double>(&c.step_strain)->default_value(0.0),
+       "affine step strain EPS along x at t = 0 (dimensionless, |EPS| < 1): h -> (I + EPS x x) h, lattice "
+       "coordinates and orientations kept; EPS < 0 compresses (raises the compressive-positive sigma_xx)")  //
+      ("frames-log-from", po::value<double>(&c.t_log)->default_value(0.0), "first log-spaced frame time [t_0]; 0 = 10 dt")  //
+      ("frames-per-decade", po::value<int>(&c.per_decade)->default_value(20), "log-spaced frames per decade (0 = none)")  //
+      ("frames-every", po::value<double>(&c.frames_every)->default_value(0.0), "uniform frames every this [t_0] (0 = none)")  //
+      ("frames-every-until", po::value<double>(&c.every_until)->default_value(0.0),
+       "no uniform frame after this time [t_0] (0 = to the end; log-spaced and requested frames go on)")  //
+      ("frames-at", po::value<std::string>(&c.frames_at), "frames at these exact times T1,T2,... [t_0]")  //
+      ("observables-every", po::value<double>(&c.obs_every)->default_value(0.0),
+       "dense macroscopic series every this [t_0] (0 = only at frames)")  //
+      ("checkpoint-every", po::value<std::string>(&c.ckpt_every_s)->default_value("10min"),
+       "checkpoint interval: wall time (10min, 90s) or steps (5000steps); also on SIGINT/SIGTERM")  //
+      ("checkpoint", po::value<std::string>(&c.ckpt_path), "checkpoint file (default OUTPUT.ckpt)")  //
+      ("resume", po::bool_switch(&c.resume), "continue from the checkpoint; refuses changed options")  //
+      ("no-fsync", po::bool_switch(&c.no_fsync),
+       "commit frames without fsync: a killed run still leaves its last frame, a power cut or OS crash may "
+       "not (faster when frames come every few steps)")  //
+      ("stop-at-step", po::value<std::uint64_t>(&c.stop_at_step)->default_value(0),
+       "checkpoint and exit with status 3 once this step is reached (0 = run to the end); --resume continues "
+       "bit for bit, and this option is not one the resume compares")  //
+      ("skin", po::value<double>(&c.skin)->default_value(0.0), "neighbour-list skin [d_p]; 0 = the packing's (else 0.3); smaller where the cell needs (said once)");
+}
+
+// Parses argv into `c`; false after --help or --version (nothing to run).
+bool parse_creep_command_line(int argc, char** argv, const std::string& app, CreepCli& c) {
+  const std::string integrator_help = "time integrator: " + integrator_list() + " (heun is the reference, docs/model.md §5.2)";
+  po::options_description desc("Options (all times in simulation units t_0 = D_g/(Y d_p) in Mode B; stresses in Y)");
+  add_creep_options(desc, c, integrator_help);
+  app::add_common_options(desc, c.common);
+  po::options_description hidden;
+  hidden.add_options()("packing", po::value<std::string>(&c.packing_path)->required(), "packing file");
+  po::positional_options_description pos;
+  pos.add("packing", 1);
+  return app::parse_command_line(argc, argv, app,
                                  app + " PACKING.h5 -o TRAJ.h5 --sigma-ext S --duration T [options]\n" + app +
                                      " PACKING.h5 -o TRAJ.h5 --fixed-cell --step-strain-xx EPS --duration T [options]\n\n"
                                      "Overdamped creep of grains and cell under sigma_app = sigma_ext x x + P I, or (--fixed-cell)\n"
                                      "grain relaxation in a fixed cell, e.g. after an affine step strain (--step-strain-xx).\n"
                                      "P, the shape and the modulus come from the packing's /parameters.",
-                                 desc, pos, vm, common, &hidden))
-      return 0;
-    app::apply_threads(common.threads);
-    if (!(duration > 0.0)) throw po::error("--duration must be > 0 [t_0]");
-    if (!fixed_cell && !vm.count("sigma-ext")) throw po::error("--sigma-ext is required (unless --fixed-cell)");
-    if (fixed_cell && sigma_ext != 0.0)
-      throw po::error("--sigma-ext must be 0 with --fixed-cell: the applied stress acts only through the cell law");
-    if (ckpt_path.empty()) ckpt_path = output + ".ckpt";
-    const CheckpointEvery ckpt_every = parse_checkpoint_every(ckpt_every_s);
-    const std::vector<double> requested = frames_at.empty() ? std::vector<double>{} : app::parse_number_list(frames_at, "--frames-at");
-    (void)core::make_integrator(integrator);  // an unknown name fails before anything is read or written
+                                 desc, pos, c.vm, c.common, &hidden);
+}
 
-    const io::Packing packing = io::read_packing(packing_path);
+// The usage errors that need no file.
+void check_creep_options(const CreepCli& c) {
+  if (!(c.duration > 0.0)) throw po::error("--duration must be > 0 [t_0]");
+  if (!c.fixed_cell && !c.vm.count("sigma-ext")) throw po::error("--sigma-ext is required (unless --fixed-cell)");
+  if (c.fixed_cell && c.sigma_ext != 0.0)
+    throw po::error("--sigma-ext must be 0 with --fixed-cell: the applied stress acts only through the cell law");
+}
+
+// The resolved protocol of the run on `packing` (defaults filled in from the packing and the model).
+core::CreepProtocol creep_protocol(const CreepCli& c, const io::Packing& packing, const std::vector<double>& requested,
+                                   double skin) {
+  core::CreepProtocol cp;
+  cp.sigma_ext = c.sigma_ext;
+  cp.pressure = packing.pressure;
+  cp.duration = c.duration;
+  cp.mode = core::parse_dissipation_mode(c.mode_name);
+  cp.D_g = c.D_g;
+  cp.D_r = c.D_r;
+  cp.D_c = c.D_c;
+  cp.dt = c.dt;
+  cp.frames_log_from = c.t_log;
+  cp.frames_per_decade = c.per_decade;
+  cp.frames_every = c.frames_every;
+  cp.frames_every_until = c.every_until;
+  cp.frames_at = requested;
+  cp.observables_every = c.obs_every;
+  cp.skin = skin;
+  cp.integrator = c.integrator;
+  cp.fixed_cell = c.fixed_cell;
+  cp.step_strain_xx = c.step_strain;
+  return core::resolve_creep_protocol(cp, packing.model, packing.state.cell);
+}
+
+// The trajectory observer's configuration: the options that define the run (a resume must match them
+// exactly) and the trajectory's record of it.
+io::TrajectoryObserver::Config trajectory_config(const CreepCli& c, const io::Packing& packing, const core::CreepProtocol& cp,
+                                                 int argc, char** argv) {
+  io::CreepParameters run;
+  run.packing = fs::absolute(c.packing_path).string();
+  run.protocol = cp;
+  if (c.step_strain != 0.0) run.sigma_int_before_step = sigma_int_voigt(packing);
+  json options = io::creep_run_options(run);
+  if (c.resume) accept_options_older_than_the_checkpoint(options, c.ckpt_path);
+
+  io::TrajectoryObserver::Config tc;
+  tc.trajectory = c.output;
+  tc.checkpoint = c.ckpt_path;
+  tc.run_options = options;
+  tc.parameters = packing.parameters;
+  tc.parameters["creep"] = io::to_json(run);
+  const json all_options = io::creep_run_options(run);
+  for (auto it = all_options.begin(); it != all_options.end(); ++it)  // as the checkpoint of an older run has them
+    if (!options.contains(it.key())) tc.parameters["creep"].erase(it.key());
+  tc.writer.command_line = app::command_line(argc, argv);
+  tc.writer.fsync = !c.no_fsync;
+  return tc;
+}
+
+// A new trajectory, or (--resume) the checkpointed one, truncated to the checkpoint, and its resume point.
+std::unique_ptr<io::TrajectoryObserver> open_trajectory(const CreepCli& c, const io::TrajectoryObserver::Config& tc,
+                                                        core::CreepStart& start) {
+  if (!c.resume) return io::TrajectoryObserver::create(tc);
+  core::ResumePoint point;
+  if (c.stop_at_step > 0 && fs::exists(c.ckpt_path)) {  // refused before the trajectory is touched
+    const std::uint64_t at = io::read_checkpoint(c.ckpt_path).state.step;
+    if (c.stop_at_step <= at)
+      throw po::error("--stop-at-step " + std::to_string(c.stop_at_step) + " is not after the checkpoint's step " +
+                      std::to_string(at));
+  }
+  std::unique_ptr<io::TrajectoryObserver> trajectory;
+  try {
+    trajectory = io::TrajectoryObserver::resume(tc, point);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("--resume: ") + e.what());
+  }
+  start.resume = std::move(point);
+  return trajectory;
+}
+
+// The exit status of a finished, stopped or interrupted run, with its one-line report on stderr.
+int report_end(const std::string& app, const CreepCli& c, const core::CreepResult& res, const RunControl& control, bool tty) {
+  if (!res.completed && control.stopped_at_step()) {
+    if (!c.common.quiet)
+      std::fprintf(stderr, "%s%s: stopped at step %llu (t = %.6g) as asked; checkpoint written to %s; continue with --resume\n",
+                   tty ? "\n" : "", app.c_str(), static_cast<unsigned long long>(res.end.state.step), res.end.state.time,
+                   c.ckpt_path.c_str());
+    return app::kExitStoppedAtStep;
+  }
+  if (!res.completed) {
+    const int sig = control.signal();
+    if (!c.common.quiet)
+      std::fprintf(stderr, "%s%s: signal %d: checkpoint written to %s at t = %.6g; resume with --resume\n", tty ? "\n" : "",
+                   app.c_str(), sig, c.ckpt_path.c_str(), res.end.state.time);
+    return 128 + sig;
+  }
+  if (tty) std::fprintf(stderr, "\n");
+  if (!c.common.quiet)
+    std::fprintf(stderr, "%s: %llu steps to t = %.6g; %lld frames in %s\n", app.c_str(),
+                 static_cast<unsigned long long>(res.end.state.step), res.end.state.time,
+                 static_cast<long long>(res.end.n_frames), c.output.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string app = "creepkit-creep";
+  return app::run_app(app, [&]() {
+    CreepCli c;
+    if (!parse_creep_command_line(argc, argv, app, c)) return 0;
+    app::apply_threads(c.common.threads);
+    check_creep_options(c);
+    if (c.ckpt_path.empty()) c.ckpt_path = c.output + ".ckpt";
+    const CheckpointEvery ckpt_every = parse_checkpoint_every(c.ckpt_every_s);
+    const std::vector<double> requested =
+        c.frames_at.empty() ? std::vector<double>{} : app::parse_number_list(c.frames_at, "--frames-at");
+    (void)core::make_integrator(c.integrator);  // an unknown name fails before anything is read or written
+
+    const io::Packing packing = io::read_packing(c.packing_path);
+    double skin = c.skin;
     if (skin <= 0.0) skin = packing.parameters.contains("skin") ? packing.parameters["skin"].get<double>() : 0.3;
-    core::CreepProtocol cp;
-    cp.sigma_ext = sigma_ext;
-    cp.pressure = packing.pressure;
-    cp.duration = duration;
-    cp.mode = core::parse_dissipation_mode(mode_name);
-    cp.D_g = D_g;
-    cp.D_r = D_r;
-    cp.D_c = D_c;
-    cp.dt = dt;
-    cp.frames_log_from = t_log;
-    cp.frames_per_decade = per_decade;
-    cp.frames_every = frames_every;
-    cp.frames_every_until = every_until;
-    cp.frames_at = requested;
-    cp.observables_every = obs_every;
-    cp.skin = skin;
-    cp.integrator = integrator;
-    cp.fixed_cell = fixed_cell;
-    cp.step_strain_xx = step_strain;
-    cp = core::resolve_creep_protocol(cp, packing.model, packing.state.cell);
-
-    // The options that define the run (a resume must match them exactly) and the trajectory's record of it.
-    io::CreepParameters run;
-    run.packing = fs::absolute(packing_path).string();
-    run.protocol = cp;
-    if (step_strain != 0.0) run.sigma_int_before_step = sigma_int_voigt(packing);
-    json options = io::creep_run_options(run);
-    if (resume) accept_options_older_than_the_checkpoint(options, ckpt_path);
-
-    io::TrajectoryObserver::Config tc;
-    tc.trajectory = output;
-    tc.checkpoint = ckpt_path;
-    tc.run_options = options;
-    tc.parameters = packing.parameters;
-    tc.parameters["creep"] = io::to_json(run);
-    const json all_options = io::creep_run_options(run);
-    for (auto it = all_options.begin(); it != all_options.end(); ++it)  // as the checkpoint of an older run has them
-      if (!options.contains(it.key())) tc.parameters["creep"].erase(it.key());
-    tc.writer.command_line = app::command_line(argc, argv);
-    tc.writer.fsync = !no_fsync;
+    const core::CreepProtocol cp = creep_protocol(c, packing, requested, skin);
+    const io::TrajectoryObserver::Config tc = trajectory_config(c, packing, cp, argc, argv);
     core::CreepStart start;
     start.packing = packing.state;
     start.model = packing.model;
-    std::unique_ptr<io::TrajectoryObserver> trajectory;
-    if (resume) {
-      core::ResumePoint point;
-      if (stop_at_step > 0 && fs::exists(ckpt_path)) {  // refused before the trajectory is touched
-        const std::uint64_t at = io::read_checkpoint(ckpt_path).state.step;
-        if (stop_at_step <= at)
-          throw po::error("--stop-at-step " + std::to_string(stop_at_step) + " is not after the checkpoint's step " +
-                          std::to_string(at));
-      }
-      try {
-        trajectory = io::TrajectoryObserver::resume(tc, point);
-      } catch (const std::runtime_error& e) {
-        throw std::runtime_error(std::string("--resume: ") + e.what());
-      }
-      start.resume = std::move(point);
-    } else {
-      trajectory = io::TrajectoryObserver::create(tc);
-    }
-    const bool tty = ::isatty(2) && !common.quiet;
-    RunControl control(ckpt_every, stop_at_step, common.quiet, tty);
+    const std::unique_ptr<io::TrajectoryObserver> trajectory = open_trajectory(c, tc, start);
+    const bool tty = ::isatty(2) && !c.common.quiet;
+    RunControl control(ckpt_every, c.stop_at_step, c.common.quiet, tty);
     app::SkinNotice skin_notice(app, cp.skin, packing.model.interaction_range());
     core::Observer* const observers[] = {trajectory.get(), &control, &skin_notice};
     app::catch_stop_signals();
     core::OverdampedBackend backend;
     const core::CreepResult res = backend.creep(cp, start, observers);
-    if (!res.completed && control.stopped_at_step()) {
-      if (!common.quiet)
-        std::fprintf(stderr, "%s%s: stopped at step %llu (t = %.6g) as asked; checkpoint written to %s; continue with --resume\n",
-                     tty ? "\n" : "", app.c_str(), static_cast<unsigned long long>(res.end.state.step), res.end.state.time,
-                     ckpt_path.c_str());
-      return app::kExitStoppedAtStep;
-    }
-    if (!res.completed) {
-      const int sig = control.signal();
-      if (!common.quiet)
-        std::fprintf(stderr, "%s%s: signal %d: checkpoint written to %s at t = %.6g; resume with --resume\n", tty ? "\n" : "",
-                     app.c_str(), sig, ckpt_path.c_str(), res.end.state.time);
-      return 128 + sig;
-    }
-    if (tty) std::fprintf(stderr, "\n");
-    if (!common.quiet)
-      std::fprintf(stderr, "%s: %llu steps to t = %.6g; %lld frames in %s\n", app.c_str(),
-                   static_cast<unsigned long long>(res.end.state.step), res.end.state.time,
-                   static_cast<long long>(res.end.n_frames), output.c_str());
-    return 0;
+    return report_end(app, c, res, control, tty);
   });
 }

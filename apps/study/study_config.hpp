@@ -225,8 +225,9 @@ inline std::filesystem::path resolve(const std::filesystem::path& base, const st
 
 }  // namespace detail
 
-/// Reads and validates a study file. Relative paths in the file are relative to the file's directory.
-inline StudyConfig parse_study_config(const std::filesystem::path& file) {
+namespace detail {
+
+inline boost::property_tree::ptree read_ini_tree(const std::filesystem::path& file) {
   namespace pt = boost::property_tree;
   pt::ptree tree;
   try {
@@ -237,123 +238,162 @@ inline StudyConfig parse_study_config(const std::filesystem::path& file) {
     msg += core::excerpt(e.message(), 200);
     throw std::invalid_argument(msg);
   }
+  return tree;
+}
+
+/// The [study] section: output directory, process counts, binaries, description.
+inline void parse_study_section(Section& s, const std::filesystem::path& base, StudyConfig& cfg) {
+  if (s.has("output")) cfg.output = resolve(base, s.raw("output"));
+  cfg.jobs = static_cast<int>(s.integer("jobs", 1, 1, 256));
+  cfg.threads = static_cast<int>(s.integer("threads", 1, 1, 256));
+  if (s.has("bin_dir")) cfg.bin_dir = resolve(base, s.raw("bin_dir"));
+  cfg.description = s.text("description", "");
+  s.reject_unknown({"output", "jobs", "threads", "bin_dir", "description"});
+}
+
+/// stage, shape, n, pressure and where the packings come from (files and/or seeds).
+inline void parse_group_packings(Section& s, const std::filesystem::path& base, GroupConfig& g) {
+  const std::string stage = s.text("stage", "creep");
+  if (stage == "jam") g.stage = GroupStage::kJam;
+  else if (stage == "pilot") g.stage = GroupStage::kPilot;
+  else if (stage == "creep") g.stage = GroupStage::kCreep;
+  else s.fail("stage", stage, "expected jam | pilot | creep");
+  g.shape = s.text("shape", "octahedron");
+  g.n = s.integer("n", 0, 0, std::int64_t{1} << 40);
+  if (!s.has("pressure")) s.fail("pressure", "", "missing (the jamming pressure P [Y])");
+  g.pressure = s.number("pressure", 0.0, 0.0, std::numeric_limits<double>::infinity(), "Y", true);
+  if (s.has("packings"))
+    for (const std::string& p : split(s.raw("packings"), ',')) {
+      if (p.empty()) s.fail("packings", "", "empty entry in the list");
+      g.packings.push_back(resolve(base, p));
+    }
+  if (s.has("seeds")) {
+    for (double x : s.numbers("seeds", 0.0, 1.8e19, "", false)) {
+      if (x != std::floor(x)) s.fail("seeds", std::to_string(x), "seeds must be non-negative integers");
+      g.seeds.push_back(static_cast<std::uint64_t>(x));
+    }
+  }
+  if (g.packings.empty() && g.seeds.empty())
+    s.fail("packings", "", "give packings = FILE,... and/or seeds = S,... (the seeds are jammed after the files)");
+  if (!g.seeds.empty() && g.n <= 0) s.fail("n", std::to_string(g.n), "seeds need n >= 1 grains to jam");
+  for (const auto& p : g.packings)
+    if (!std::filesystem::exists(p)) s.fail("packings", p.string(), "no such file");
+}
+
+/// The runs: stresses, pilot, durations, frames, dissipation, time step, analysis times and checks.
+inline void parse_group_runs(Section& s, GroupConfig& g) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  g.sigma_ext = s.numbers("sigma_ext", 0.0, kInf, "Y", true);
+  std::sort(g.sigma_ext.begin(), g.sigma_ext.end());
+  g.control = s.boolean("control", false);
+  g.pilot_sigma_ext = s.number("pilot_sigma_ext", 0.0, 0.0, kInf, "Y");
+  g.pilot_duration = s.number("pilot_duration", 0.0, 0.0, kInf, "t_0");
+  if (s.has("tau1")) g.tau1 = s.number("tau1", 0.0, 0.0, kInf, "t_0", true);
+  g.duration = s.number("duration", g.duration, 0.0, kInf, "tau_1", true);
+  g.frames_at = s.numbers("frames_at", 0.0, kInf, "tau_1", true);
+  g.frames_from = s.number("frames_from", g.frames_from, 0.0, kInf, "tau_1", true);
+  g.frames_per_decade = static_cast<int>(s.integer("frames_per_decade", 20, 0, 10000));
+  g.uniform_every = s.number("uniform_every", g.uniform_every, 0.0, kInf, "tau_1", true);
+  g.uniform_until = s.number("uniform_until", 0.0, 0.0, kInf, "tau_1");
+  g.observables_every = s.number("observables_every", 0.0, 0.0, kInf, "tau_1");
+  g.max_steps_per_tau1 = s.number("max_steps_per_tau1", g.max_steps_per_tau1, 1.0, kInf, "steps");
+  g.D_c = s.number("D_c", 1.0, 0.0, kInf, "", true);
+  g.mode = s.text("mode", "B");  // passed to creepkit-creep --mode as the letter its files store
+  if (g.mode == "lattice-drag") g.mode = "A";
+  if (g.mode == "cartesian-drag") g.mode = "B";
+  if (g.mode != "A" && g.mode != "B") s.fail("mode", g.mode, "expected A | B | lattice-drag | cartesian-drag");
+  g.dt = s.number("dt", 0.0, 0.0, kInf, "t_0");
+  g.integrator = s.text("integrator", "");
+  g.analysis_t_a = s.number("analysis_t_a", g.analysis_t_a, 0.0, kInf, "tau_1");
+  g.analysis_t_b = s.numbers("analysis_t_b", 0.0, kInf, "tau_1", true);
+  g.dt_check = s.boolean("dt_check", false);
+  g.dt_check_duration = s.number("dt_check_duration", g.dt_check_duration, 0.0, kInf, "tau_1", true);
+  g.dt_check_sigma_ext = s.number("dt_check_sigma_ext", 0.0, 0.0, kInf, "Y");
+}
+
+/// sensitivity = none | dc:F | mode:A, with its duration and stress.
+inline void parse_group_sensitivity(Section& s, GroupConfig& g) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (s.has("sensitivity")) {
+    const std::string v = s.raw("sensitivity");
+    if (v == "mode:A") {
+      g.sensitivity.kind = Sensitivity::Kind::kModeA;
+    } else if (v.rfind("dc:", 0) == 0) {
+      g.sensitivity.kind = Sensitivity::Kind::kDcFactor;
+      char* end = nullptr;
+      g.sensitivity.dc_factor = std::strtod(v.c_str() + 3, &end);
+      if (*end != '\0' || !(g.sensitivity.dc_factor > 0.0) || g.sensitivity.dc_factor > 1.0)
+        s.fail("sensitivity", v, "dc:F needs a factor F in (0, 1] (e.g. dc:0.1)");
+    } else if (v != "none") {
+      s.fail("sensitivity", v, "expected none | dc:F | mode:A");
+    }
+  }
+  g.sensitivity.duration = s.number("sensitivity_duration", 30.0, 0.0, kInf, "tau_1", true);
+  g.sensitivity.sigma_ext = s.number("sensitivity_sigma_ext", 0.0, 0.0, kInf, "Y");
+}
+
+/// The rules between keys, and the defaults that depend on other keys.
+inline void check_group_rules(Section& s, GroupConfig& g) {
+  if (g.stage != GroupStage::kJam) {
+    if (g.sigma_ext.empty() && g.pilot_sigma_ext <= 0.0)
+      s.fail("sigma_ext", "", "missing (the applied stresses [Y]; or pilot_sigma_ext for stage = pilot)");
+    if (!g.tau1 && !(g.pilot_duration > 0.0))
+      s.fail("pilot_duration", "", "missing: give pilot_duration [t_0] (> 0) or a known tau1 [t_0]");
+  }
+  if (g.pilot_sigma_ext <= 0.0 && !g.sigma_ext.empty()) g.pilot_sigma_ext = g.sigma_ext.front();
+  if (g.stage == GroupStage::kCreep && g.sigma_ext.empty())
+    s.fail("sigma_ext", "", "missing (stage = creep needs the applied stresses [Y])");
+  for (double t : g.frames_at)
+    if (t > g.duration) s.fail("frames_at", std::to_string(t), "frame time beyond duration = " + std::to_string(g.duration) + " [tau_1]");
+  if (g.dt_check_sigma_ext <= 0.0 && !g.sigma_ext.empty()) g.dt_check_sigma_ext = g.sigma_ext.back();
+  if (g.sensitivity.sigma_ext <= 0.0 && !g.sigma_ext.empty()) g.sensitivity.sigma_ext = g.sigma_ext.back();
+}
+
+/// One [NAME] section: a group of runs.
+inline GroupConfig parse_group(Section& s, const std::string& name, const std::filesystem::path& base,
+                               const std::filesystem::path& file) {
+  GroupConfig g;
+  g.name = name;
+  for (char c : g.name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
+      throw std::invalid_argument(file.string() + ": [" + core::excerpt(g.name) +
+                                  "]: group names may only use letters, digits, '-', '_', '.'");
+  parse_group_packings(s, base, g);
+  parse_group_runs(s, g);
+  parse_group_sensitivity(s, g);
+  g.jam_args = split_words(s.text("jam_args", ""));
+  g.creep_args = split_words(s.text("creep_args", ""));
+  g.analyze_log_args = split_words(s.text("analyze_log_args", "--no-tensors --correlation none"));
+  g.analyze_uniform_args = split_words(s.text("analyze_uniform_args", "--no-tensors --correlation none"));
+  g.analyze_intervals_args = split_words(s.text("analyze_intervals_args", ""));
+  g.fit_args = split_words(s.text("fit_args", ""));
+  s.reject_unknown({"stage", "shape", "n", "pressure", "packings", "seeds", "sigma_ext", "control", "pilot_sigma_ext",
+                    "pilot_duration", "tau1", "duration", "frames_at", "frames_from", "frames_per_decade",
+                    "uniform_every", "uniform_until", "observables_every", "max_steps_per_tau1", "D_c", "mode", "dt", "integrator",
+                    "analysis_t_a", "analysis_t_b", "dt_check", "dt_check_duration", "dt_check_sigma_ext",
+                    "sensitivity", "sensitivity_duration", "sensitivity_sigma_ext", "jam_args", "creep_args",
+                    "analyze_log_args", "analyze_uniform_args", "analyze_intervals_args", "fit_args"});
+  check_group_rules(s, g);
+  return g;
+}
+
+}  // namespace detail
+
+/// Reads and validates a study file. Relative paths in the file are relative to the file's directory.
+inline StudyConfig parse_study_config(const std::filesystem::path& file) {
+  const boost::property_tree::ptree tree = detail::read_ini_tree(file);
   StudyConfig cfg;
   cfg.file = file;
   const std::filesystem::path base = std::filesystem::absolute(file).parent_path();
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   for (const auto& kv : tree) {
     if (kv.second.empty() && !kv.second.data().empty())
       throw std::invalid_argument(file.string() + ": key " + core::excerpt(kv.first) + " outside a section (put it under [study])");
     detail::Section s(file, kv.first, kv.second);
     if (kv.first == "study") {
-      if (s.has("output")) cfg.output = detail::resolve(base, s.raw("output"));
-      cfg.jobs = static_cast<int>(s.integer("jobs", 1, 1, 256));
-      cfg.threads = static_cast<int>(s.integer("threads", 1, 1, 256));
-      if (s.has("bin_dir")) cfg.bin_dir = detail::resolve(base, s.raw("bin_dir"));
-      cfg.description = s.text("description", "");
-      s.reject_unknown({"output", "jobs", "threads", "bin_dir", "description"});
+      detail::parse_study_section(s, base, cfg);
       continue;
     }
-    GroupConfig g;
-    g.name = kv.first;
-    for (char c : g.name)
-      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.'))
-        throw std::invalid_argument(file.string() + ": [" + core::excerpt(g.name) +
-                                    "]: group names may only use letters, digits, '-', '_', '.'");
-    const std::string stage = s.text("stage", "creep");
-    if (stage == "jam") g.stage = GroupStage::kJam;
-    else if (stage == "pilot") g.stage = GroupStage::kPilot;
-    else if (stage == "creep") g.stage = GroupStage::kCreep;
-    else s.fail("stage", stage, "expected jam | pilot | creep");
-    g.shape = s.text("shape", "octahedron");
-    g.n = s.integer("n", 0, 0, std::int64_t{1} << 40);
-    if (!s.has("pressure")) s.fail("pressure", "", "missing (the jamming pressure P [Y])");
-    g.pressure = s.number("pressure", 0.0, 0.0, kInf, "Y", true);
-    if (s.has("packings"))
-      for (const std::string& p : detail::split(s.raw("packings"), ',')) {
-        if (p.empty()) s.fail("packings", "", "empty entry in the list");
-        g.packings.push_back(detail::resolve(base, p));
-      }
-    if (s.has("seeds")) {
-      for (double x : s.numbers("seeds", 0.0, 1.8e19, "", false)) {
-        if (x != std::floor(x)) s.fail("seeds", std::to_string(x), "seeds must be non-negative integers");
-        g.seeds.push_back(static_cast<std::uint64_t>(x));
-      }
-    }
-    if (g.packings.empty() && g.seeds.empty())
-      s.fail("packings", "", "give packings = FILE,... and/or seeds = S,... (the seeds are jammed after the files)");
-    if (!g.seeds.empty() && g.n <= 0) s.fail("n", std::to_string(g.n), "seeds need n >= 1 grains to jam");
-    for (const auto& p : g.packings)
-      if (!std::filesystem::exists(p)) s.fail("packings", p.string(), "no such file");
-    g.sigma_ext = s.numbers("sigma_ext", 0.0, kInf, "Y", true);
-    std::sort(g.sigma_ext.begin(), g.sigma_ext.end());
-    g.control = s.boolean("control", false);
-    g.pilot_sigma_ext = s.number("pilot_sigma_ext", 0.0, 0.0, kInf, "Y");
-    g.pilot_duration = s.number("pilot_duration", 0.0, 0.0, kInf, "t_0");
-    if (s.has("tau1")) g.tau1 = s.number("tau1", 0.0, 0.0, kInf, "t_0", true);
-    g.duration = s.number("duration", g.duration, 0.0, kInf, "tau_1", true);
-    g.frames_at = s.numbers("frames_at", 0.0, kInf, "tau_1", true);
-    g.frames_from = s.number("frames_from", g.frames_from, 0.0, kInf, "tau_1", true);
-    g.frames_per_decade = static_cast<int>(s.integer("frames_per_decade", 20, 0, 10000));
-    g.uniform_every = s.number("uniform_every", g.uniform_every, 0.0, kInf, "tau_1", true);
-    g.uniform_until = s.number("uniform_until", 0.0, 0.0, kInf, "tau_1");
-    g.observables_every = s.number("observables_every", 0.0, 0.0, kInf, "tau_1");
-    g.max_steps_per_tau1 = s.number("max_steps_per_tau1", g.max_steps_per_tau1, 1.0, kInf, "steps");
-    g.D_c = s.number("D_c", 1.0, 0.0, kInf, "", true);
-    g.mode = s.text("mode", "B");  // passed to creepkit-creep --mode as the letter its files store
-    if (g.mode == "lattice-drag") g.mode = "A";
-    if (g.mode == "cartesian-drag") g.mode = "B";
-    if (g.mode != "A" && g.mode != "B") s.fail("mode", g.mode, "expected A | B | lattice-drag | cartesian-drag");
-    g.dt = s.number("dt", 0.0, 0.0, kInf, "t_0");
-    g.integrator = s.text("integrator", "");
-    g.analysis_t_a = s.number("analysis_t_a", g.analysis_t_a, 0.0, kInf, "tau_1");
-    g.analysis_t_b = s.numbers("analysis_t_b", 0.0, kInf, "tau_1", true);
-    g.dt_check = s.boolean("dt_check", false);
-    g.dt_check_duration = s.number("dt_check_duration", g.dt_check_duration, 0.0, kInf, "tau_1", true);
-    g.dt_check_sigma_ext = s.number("dt_check_sigma_ext", 0.0, 0.0, kInf, "Y");
-    if (s.has("sensitivity")) {
-      const std::string v = s.raw("sensitivity");
-      if (v == "mode:A") {
-        g.sensitivity.kind = Sensitivity::Kind::kModeA;
-      } else if (v.rfind("dc:", 0) == 0) {
-        g.sensitivity.kind = Sensitivity::Kind::kDcFactor;
-        char* end = nullptr;
-        g.sensitivity.dc_factor = std::strtod(v.c_str() + 3, &end);
-        if (*end != '\0' || !(g.sensitivity.dc_factor > 0.0) || g.sensitivity.dc_factor > 1.0)
-          s.fail("sensitivity", v, "dc:F needs a factor F in (0, 1] (e.g. dc:0.1)");
-      } else if (v != "none") {
-        s.fail("sensitivity", v, "expected none | dc:F | mode:A");
-      }
-    }
-    g.sensitivity.duration = s.number("sensitivity_duration", 30.0, 0.0, kInf, "tau_1", true);
-    g.sensitivity.sigma_ext = s.number("sensitivity_sigma_ext", 0.0, 0.0, kInf, "Y");
-    g.jam_args = detail::split_words(s.text("jam_args", ""));
-    g.creep_args = detail::split_words(s.text("creep_args", ""));
-    g.analyze_log_args = detail::split_words(s.text("analyze_log_args", "--no-tensors --correlation none"));
-    g.analyze_uniform_args = detail::split_words(s.text("analyze_uniform_args", "--no-tensors --correlation none"));
-    g.analyze_intervals_args = detail::split_words(s.text("analyze_intervals_args", ""));
-    g.fit_args = detail::split_words(s.text("fit_args", ""));
-    s.reject_unknown({"stage", "shape", "n", "pressure", "packings", "seeds", "sigma_ext", "control", "pilot_sigma_ext",
-                      "pilot_duration", "tau1", "duration", "frames_at", "frames_from", "frames_per_decade",
-                      "uniform_every", "uniform_until", "observables_every", "max_steps_per_tau1", "D_c", "mode", "dt", "integrator",
-                      "analysis_t_a", "analysis_t_b", "dt_check", "dt_check_duration", "dt_check_sigma_ext",
-                      "sensitivity", "sensitivity_duration", "sensitivity_sigma_ext", "jam_args", "creep_args",
-                      "analyze_log_args", "analyze_uniform_args", "analyze_intervals_args", "fit_args"});
-    // Cross-key rules.
-    if (g.stage != GroupStage::kJam) {
-      if (g.sigma_ext.empty() && g.pilot_sigma_ext <= 0.0)
-        s.fail("sigma_ext", "", "missing (the applied stresses [Y]; or pilot_sigma_ext for stage = pilot)");
-      if (!g.tau1 && !(g.pilot_duration > 0.0))
-        s.fail("pilot_duration", "", "missing: give pilot_duration [t_0] (> 0) or a known tau1 [t_0]");
-    }
-    if (g.pilot_sigma_ext <= 0.0 && !g.sigma_ext.empty()) g.pilot_sigma_ext = g.sigma_ext.front();
-    if (g.stage == GroupStage::kCreep && g.sigma_ext.empty())
-      s.fail("sigma_ext", "", "missing (stage = creep needs the applied stresses [Y])");
-    for (double t : g.frames_at)
-      if (t > g.duration) s.fail("frames_at", std::to_string(t), "frame time beyond duration = " + std::to_string(g.duration) + " [tau_1]");
-    if (g.dt_check_sigma_ext <= 0.0 && !g.sigma_ext.empty()) g.dt_check_sigma_ext = g.sigma_ext.back();
-    if (g.sensitivity.sigma_ext <= 0.0 && !g.sigma_ext.empty()) g.sensitivity.sigma_ext = g.sigma_ext.back();
-    cfg.groups.push_back(std::move(g));
+    cfg.groups.push_back(detail::parse_group(s, kv.first, base, file));
   }
   if (cfg.groups.empty()) throw std::invalid_argument(file.string() + ": no group section (one [NAME] section per group of runs)");
   return cfg;
