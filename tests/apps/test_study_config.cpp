@@ -356,3 +356,17 @@ TEST(StudyConfig, BinaryOrLongValuesAreQuotedOnOneLine) {
   EXPECT_EQ(m.find('\x01'), std::string::npos);
   EXPECT_LT(m.size(), a.string().size() + 400);
 }
+
+TEST(StudyConfig, PackingPathTooLongToLookUpIsAQuotedErrorNotARawFilesystemError) {
+  // A packing path the file system cannot even look up (a name of 5000 bytes with binary ones): checking
+  // it threw a std::filesystem_error whose message carried the raw path.
+  const fs::path d = creepkit::test::fresh_dir("study", "long-path");
+  const std::string name = "p\xfa\x01" + std::string(5000, 'y') + ".h5";
+  const fs::path a = write_file(d / "a.ini", "[study]\noutput = out/x\n\n[g1]\npressure = 1e-3\npackings = " + name +
+                                                 "\nsigma_ext = 1e-5\n");
+  const std::string m = error_of(a);
+  EXPECT_THAT(m, HasSubstr("[g1] packings = "));
+  EXPECT_THAT(m, HasSubstr("p\\xfa\\x01yyy"));
+  EXPECT_EQ(m.find('\x01'), std::string::npos);
+  EXPECT_LT(m.size(), a.string().size() + 600);
+}

@@ -110,7 +110,7 @@ TEST(LammpsTriclinicSample, BoxIsTheCellLammpsDefines) {
   ASSERT_EQ(raw.size(), 3u);
   const auto f0 = r->read_frame(0);
   const Eigen::Matrix3d& h = f0.cell.h();
-  // documented values (build-notes §5, checked against MDAnalysis there)
+  // the box of this dump as MDAnalysis reads it (its triclinic_dimensions of frame 0)
   EXPECT_NEAR(h(0, 0), 2.98760, 1e-5);
   EXPECT_NEAR(h(1, 1), 2.98760, 1e-5);
   EXPECT_NEAR(h(2, 2), 2.98760, 1e-5);

@@ -176,5 +176,22 @@ TEST(UntrustedTrajectory, LocalHeapClaimingMoreThanTheFileIsAnErrorBeforeANameLo
   // bytes: libhdf5 1.10 copied a negative size inside H5Lexists.
   const std::string p = kCorpus + "h5md_trajectory/regression_local_heap_negative_size.h5md";
   const std::string m = error_of(p);
-  EXPECT_THAT(m, HasSubstr(p + ": group /: its local heap"));
+  EXPECT_THAT(m, HasSubstr(p + ": /: its local heap"));
+}
+
+TEST(UntrustedTrajectory, AttributeWhoseDataspaceOverrunsItsMessageIsAnErrorNotAUseAfterFree) {
+  // The box group's "dimension" attribute message (56 bytes) claims a dataspace of 248: libhdf5 1.10
+  // decoded past the message into freed memory inside H5Aexists.
+  for (const char* name : {"regression_attribute_dataspace_overrun_1.h5md", "regression_attribute_dataspace_overrun_2.h5md"}) {
+    const std::string p = kCorpus + "h5md_trajectory/" + name;
+    const std::string m = error_of(p);
+    EXPECT_THAT(m, HasSubstr(p + ": /particles/trajectory/box: corrupt object header: an attribute message")) << name;
+  }
+}
+
+TEST(UntrustedTrajectory, ChunkPlacedOverTheSuperblockIsAnErrorNotAHeapOverflow) {
+  // The chunk index places a chunk of box/edges/value at address 0, over the superblock: libhdf5 1.10 read
+  // 16 bytes past an 8-byte buffer.
+  const std::string p = kCorpus + "h5md_trajectory/regression_chunk_over_superblock.h5md";
+  EXPECT_THAT(error_of(p), HasSubstr(p + ": /particles/"));
 }

@@ -8,7 +8,7 @@ import signal
 import subprocess
 import sys
 
-os.environ["HDF5_USE_FILE_LOCKING"] = "FALSE"  # build-notes §3.5 (the killed writer held the file)
+os.environ["HDF5_USE_FILE_LOCKING"] = "FALSE"  # a killed writer leaves the file lock behind; readers must not wait on it
 import h5py  # noqa: E402
 import numpy as np  # noqa: E402
 

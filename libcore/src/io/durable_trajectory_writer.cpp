@@ -1,4 +1,5 @@
 #include "creepkit/io/durable_trajectory_writer.hpp"
+#include "path_exists.hpp"
 
 #include "creepkit/io/atomic_file.hpp"
 
@@ -44,7 +45,7 @@ void swap_names(const std::filesystem::path& path, const std::filesystem::path& 
   const std::filesystem::path old = old_path(path);
   std::error_code ec;
   std::filesystem::remove(old, ec);
-  const bool had = std::filesystem::exists(path);
+  const bool had = detail::path_exists(path);
   if (had && ::link(path.c_str(), old.c_str()) != 0) fail_errno(path, "cannot link to " + old.string());
   if (std::rename(twin.c_str(), path.c_str()) != 0) fail_errno(path, "cannot rename " + twin.string() + " onto it");
   if (had && std::rename(old.c_str(), twin.c_str()) != 0) fail_errno(twin, "cannot rename " + old.string() + " onto it");
@@ -102,7 +103,7 @@ DurableTrajectoryWriter DurableTrajectoryWriter::create(const std::filesystem::p
 }
 
 DurableTrajectoryWriter DurableTrajectoryWriter::open_append(const std::filesystem::path& path, const H5mdWriterOptions& options) {
-  if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": no such file");
+  if (!detail::path_exists(path)) throw std::runtime_error(path.string() + ": no such file");
   const std::filesystem::path twin = twin_path(path);
   refuse_if_written(path);
   refuse_if_written(twin);

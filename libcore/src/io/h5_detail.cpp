@@ -1,7 +1,8 @@
 #include "h5_detail.hpp"
 
-#include "h5_group_heap.hpp"
+#include "h5_object_header.hpp"
 #include "h5_vlen_check.hpp"
+#include "path_exists.hpp"
 
 #include <algorithm>
 #include <array>
@@ -103,7 +104,7 @@ bool has_hdf5_signature(const std::filesystem::path& path) {
 
 H5Id open_file_read(const std::filesystem::path& path) {
   quiet_hdf5();
-  if (!std::filesystem::exists(path)) fail(path.string() + ": no such file");
+  if (!path_exists(path)) fail(path.string() + ": no such file");
   if (!has_hdf5_signature(path)) fail(path.string() + ": not an HDF5 file (no HDF5 signature)");
   H5Id p = fapl(false);
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, p.get());
@@ -117,7 +118,7 @@ H5Id open_file_read(const std::filesystem::path& path) {
 
 H5Id open_file_rdwr(const std::filesystem::path& path) {
   quiet_hdf5();
-  if (!std::filesystem::exists(path)) fail(path.string() + ": no such file");
+  if (!path_exists(path)) fail(path.string() + ": no such file");
   H5Id p = writer_fapl();
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, p.get());
   if (f < 0) fail(path.string() + ": cannot open HDF5 file for writing (locked by another process, or not HDF5)");
@@ -146,7 +147,7 @@ std::string object_name(hid_t obj) {
 }  // namespace
 
 bool exists(hid_t loc, const std::string& path) {
-  check_group_heap(loc, object_name(loc));
+  check_object_header(loc, object_name(loc));
   std::size_t pos = (!path.empty() && path[0] == '/') ? 1 : 0;
   while (pos < path.size()) {
     std::size_t next = path.find('/', pos);
@@ -155,11 +156,11 @@ bool exists(hid_t loc, const std::string& path) {
       const std::string prefix = path.substr(0, next);
       if (H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
       if (H5Oexists_by_name(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
-      // The next name is looked up in this group's local heap (if it is an old-style group): check it
-      // first, and the last group's too, which the caller will list or look names up in.
+      // Every object on the path has its header checked before libhdf5 decodes more of it: the next
+      // name is looked up in this group's local heap, and the caller reads the last object's attributes.
       H5Id obj(H5Oopen(loc, prefix.c_str(), H5P_DEFAULT));
       if (!obj.valid()) return false;
-      check_group_heap(obj.get(), prefix);
+      check_object_header(obj.get(), prefix);
     }
     pos = next + 1;
   }
@@ -430,17 +431,23 @@ std::uint64_t chunk_byte_size(hid_t dset, hid_t dcpl, std::vector<hsize_t>& chun
   return bytes;
 }
 
-/// The record of the chunk at `offset` as the chunk index holds it: it lies inside the file, and an
+/// Where a chunk's bytes may lie: after the superblock and inside the file.
+struct RawBounds {
+  hsize_t begin = 0, end = 0;
+};
+
+/// The record of the chunk at `offset` as the chunk index holds it: it lies inside `bounds`, and an
 /// unfiltered chunk stores exactly `chunk_bytes` (libhdf5 allocates the stored size and copies the chunk's
-/// byte size into it). An unallocated chunk (no address, read as the fill value) fits.
+/// byte size into it; a chunk placed over the superblock made it copy past a buffer). An unallocated
+/// chunk (no address, read as the fill value) fits.
 bool chunk_record_fits(hid_t dset, const hsize_t* offset, std::uint64_t chunk_bytes, int n_filters,
-                       hsize_t file_bytes) {
+                       RawBounds bounds) {
   unsigned filter_mask = 0;
   haddr_t addr = HADDR_UNDEF;
   hsize_t stored = 0;
   if (H5Dget_chunk_info_by_coord(dset, offset, &filter_mask, &addr, &stored) < 0) return false;
   if (addr == HADDR_UNDEF) return stored == 0;
-  if (addr > file_bytes || stored > file_bytes - addr) return false;
+  if (addr < bounds.begin || addr > bounds.end || stored > bounds.end - addr) return false;
   const unsigned all_skipped = n_filters >= 32 ? ~0u : (1u << n_filters) - 1u;
   const bool unfiltered = n_filters == 0 || (filter_mask & all_skipped) == all_skipped;
   return !unfiltered || stored == chunk_bytes;
@@ -460,9 +467,12 @@ bool chunks_fit(hid_t dset, hsize_t first_row, hsize_t n_rows) {
   const std::uint64_t chunk_bytes = chunk_byte_size(dset, dcpl.get(), chunk);
   const int n_filters = H5Pget_nfilters(dcpl.get());
   H5Id file(H5Iget_file_id(dset));
-  hsize_t file_bytes = 0;
-  if (chunk_bytes == 0 || n_filters < 0 || !file.valid() || H5Fget_filesize(file.get(), &file_bytes) < 0)
+  RawBounds bounds;
+  H5F_info2_t info;
+  if (chunk_bytes == 0 || n_filters < 0 || !file.valid() || H5Fget_filesize(file.get(), &bounds.end) < 0 ||
+      H5Fget_info2(file.get(), &info) < 0)
     return false;
+  bounds.begin = info.super.super_size;
   // Every chunk the rows touch: first index along the rows, every index along the trailing dimensions.
   std::vector<hsize_t> at(d.size(), 0), first(d.size(), 0), last(d.size(), 0);
   first[0] = first_row / chunk[0];
@@ -474,7 +484,7 @@ bool chunks_fit(hid_t dset, hsize_t first_row, hsize_t n_rows) {
     for (std::size_t a = 0; a < d.size(); ++a) offset[a] = at[a] * chunk[a];
     // A chunk the index cannot look up is as corrupt as one claiming more than the file: libhdf5 reads the
     // chunk's record (its stored size, up to 4 GB) on its own path and allocates that size first.
-    if (!chunk_record_fits(dset, offset.data(), chunk_bytes, n_filters, file_bytes)) return false;
+    if (!chunk_record_fits(dset, offset.data(), chunk_bytes, n_filters, bounds)) return false;
     std::size_t a = d.size();
     while (a-- > 0) {
       if (at[a] < last[a]) {

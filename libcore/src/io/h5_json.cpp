@@ -1,7 +1,7 @@
 #include "h5_json.hpp"
 
 #include "h5_detail.hpp"
-#include "h5_group_heap.hpp"
+#include "h5_object_header.hpp"
 #include "h5_vlen_check.hpp"
 
 #include "creepkit/core/excerpt.hpp"
@@ -190,7 +190,7 @@ json read_json_tree(hid_t group, const std::string& file, const std::string& whe
   if (depth > kMaxDepth)
     throw std::runtime_error(file + ": " + where + ": groups nested deeper than " + std::to_string(kMaxDepth) +
                              " (a link cycle?)");
-  check_group_heap(group, where);  // its links are listed, and looked up by name, in its local heap
+  check_object_header(group, where);  // its links are listed, and looked up by name, in its local heap
   json out = json::object();
   IterData attrs;
   hsize_t idx = 0;
@@ -214,6 +214,7 @@ json read_json_tree(hid_t group, const std::string& file, const std::string& whe
     } else if (info.type == H5O_TYPE_DATASET) {
       H5Id d(H5Dopen2(group, name.c_str(), H5P_DEFAULT));
       if (!d.valid()) continue;
+      check_object_header(d.get(), path);
       check_storage(d.get(), file + ": " + path);
       out[name] = read_dataset(d.get(), file + ": " + path);
     }

@@ -1,6 +1,7 @@
-// LAMMPS `dump custom` text reader (build-notes §5): indexed once by byte offset, frames parsed on demand.
+// LAMMPS `dump custom` text reader (docs/file-format.md): indexed once by byte offset, frames parsed on demand.
 #include "image_journal.hpp"
 #include "reader_factories.hpp"
+#include "path_exists.hpp"
 
 #include "creepkit/core/excerpt.hpp"
 #include "creepkit/core/unwrap.hpp"
@@ -84,7 +85,7 @@ struct Parsed {
 class LammpsDumpReader final : public TrajectoryReader {
  public:
   LammpsDumpReader(const std::filesystem::path& path, const ReaderOptions& opt) : path_(path), file_(path.string()), opt_(opt) {
-    if (!std::filesystem::exists(path)) throw std::runtime_error(file_ + ": no such file");
+    if (!path_exists(path)) throw std::runtime_error(file_ + ": no such file");
     in_.open(path, std::ios::binary);
     if (!in_) throw std::runtime_error(file_ + ": cannot open for reading");
     index();

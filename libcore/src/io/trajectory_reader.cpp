@@ -1,4 +1,5 @@
 #include "creepkit/io/trajectory_reader.hpp"
+#include "path_exists.hpp"
 
 #include "h5_detail.hpp"
 #include "reader_factories.hpp"
@@ -25,7 +26,7 @@ std::unique_ptr<TrajectoryReader> open_trajectory(const std::filesystem::path& p
   if (!(options.time_per_step >= 0) || !std::isfinite(options.time_per_step))
     throw std::invalid_argument(path.string() + ": time_per_step = " + std::to_string(options.time_per_step) +
                                 ", must be finite and >= 0 (0 = use the file's times)");
-  if (!std::filesystem::exists(path)) throw std::runtime_error(path.string() + ": no such file");
+  if (!detail::path_exists(path)) throw std::runtime_error(path.string() + ": no such file");
   if (format == TrajectoryFormat::kAuto)
     format = detail::has_hdf5_signature(path) ? TrajectoryFormat::kH5md : TrajectoryFormat::kLammps;
   if (format == TrajectoryFormat::kH5md) return detail::open_h5md(path, options);
