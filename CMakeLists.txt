@@ -5,19 +5,27 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Built on its own, creepkit defaults to Release; as a subproject (add_subdirectory) it leaves the parent's
+# build type, warnings and tests alone (docs/cmake-package.md).
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-set(_top OFF)
-if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
-  set(_top ON)
-endif()
-option(CREEPKIT_BUILD_TESTS "Build the GoogleTest suites" ${_top})
-option(CREEPKIT_BUILD_APPS "Build the command-line apps" ${_top})
-option(CREEPKIT_BUILD_BENCHMARKS "Build the Google Benchmark programs (never run by ctest)" ${_top})
+include(CMakeDependentOption)
+option(CREEPKIT_BUILD_IO "Build creepkit::io, the trajectory and table I/O (needs HDF5)" ON)
+cmake_dependent_option(CREEPKIT_BUILD_TESTS "Build the GoogleTest suites" ${PROJECT_IS_TOP_LEVEL}
+                       CREEPKIT_BUILD_IO OFF)
+cmake_dependent_option(CREEPKIT_BUILD_APPS "Build the command-line apps" ${PROJECT_IS_TOP_LEVEL}
+                       CREEPKIT_BUILD_IO OFF)
+cmake_dependent_option(CREEPKIT_BUILD_BENCHMARKS "Build the Google Benchmark programs (never run by ctest)"
+                       ${PROJECT_IS_TOP_LEVEL} CREEPKIT_BUILD_IO OFF)
+option(CREEPKIT_WARNINGS_AS_ERRORS "Compile creepkit's own sources with -Werror" ${PROJECT_IS_TOP_LEVEL})
 option(CREEPKIT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(CREEPKIT_FUZZ "Build the libFuzzer targets of tests/fuzz (Clang; everything instrumented with ASan + UBSan)" OFF)
+
+if(CREEPKIT_FUZZ AND NOT CREEPKIT_BUILD_IO)
+  message(FATAL_ERROR "CREEPKIT_FUZZ fuzzes the readers of creepkit::io: leave CREEPKIT_BUILD_IO on")
+endif()
 
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)

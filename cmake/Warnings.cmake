@@ -1,14 +1,13 @@
 # project_warnings: an INTERFACE target every creepkit target links PRIVATE.
 add_library(creepkit_warnings INTERFACE)
 target_compile_options(creepkit_warnings INTERFACE -Wall -Wextra -Wpedantic)
-if(NOT CREEPKIT_SANITIZE)
-  # Release (and any non-sanitizer) build: warnings are errors.
+# Warnings are errors in creepkit's own builds (CREEPKIT_WARNINGS_AS_ERRORS, on when creepkit is the top-level
+# project), never in a parent project's build of it, whose compiler may warn about more.
+if(CREEPKIT_WARNINGS_AS_ERRORS)
   target_compile_options(creepkit_warnings INTERFACE -Werror)
-else()
-  # Sanitizer build: -Werror stays on, and only the exceptions below.
-  target_compile_options(creepkit_warnings INTERFACE -Werror)
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    # GCC 12's ASan instrumentation gives false positives in Eigen and std::vector (GCC bugs 105762, 106297).
+  if(CREEPKIT_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # Sanitizer build with GCC: warnings stay errors but for three, where GCC 12's ASan instrumentation gives
+    # false positives in Eigen and std::vector (GCC bugs 105762, 106297).
     target_compile_options(creepkit_warnings INTERFACE -Wno-error=maybe-uninitialized
                            -Wno-error=array-bounds -Wno-error=stringop-overflow)
   endif()

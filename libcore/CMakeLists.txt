@@ -1,7 +1,7 @@
 # creepkit::types — the value types and their geometry (cell, frames, states, strain, orientations, shapes,
 #                   pair search): all that libanalysis may use of libcore. types/ holds its headers and sources.
 # creepkit::core  — the physics kernels (contacts, dynamics, packings); links types.
-# creepkit::io    — trajectory and table I/O; the only code that touches HDF5.
+# creepkit::io    — trajectory and table I/O; the only code that touches HDF5 (CREEPKIT_BUILD_IO).
 # Each target's sources mirror its headers' directories (src/contact/ for include/creepkit/core/contact/, …),
 # one concept per file.
 file(GLOB_RECURSE CREEPKIT_TYPES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/types/src/*.cpp)
@@ -25,11 +25,13 @@ target_link_libraries(creepkit_core PUBLIC creepkit_types Eigen3::Eigen OpenMP::
 file(GLOB _kernel_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/contact/octahedron_*.cpp)
 set_source_files_properties(${_kernel_sources} src/contact/pair_kernel.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
-file(GLOB CREEPKIT_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp)
-add_library(creepkit_io STATIC ${CREEPKIT_IO_SOURCES})
-add_library(creepkit::io ALIAS creepkit_io)
-target_include_directories(creepkit_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-# io links analysis for the value types of an analysis result (analysis_result_writer.hpp); analysis never
-# reaches io.
-target_link_libraries(creepkit_io PUBLIC creepkit_core creepkit_analysis nlohmann_json::nlohmann_json
-                      PRIVATE creepkit_warnings creepkit_version HDF5::HDF5)
+if(CREEPKIT_BUILD_IO)
+  file(GLOB CREEPKIT_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp)
+  add_library(creepkit_io STATIC ${CREEPKIT_IO_SOURCES})
+  add_library(creepkit::io ALIAS creepkit_io)
+  target_include_directories(creepkit_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+  # io links analysis for the value types of an analysis result (analysis_result_writer.hpp); analysis never
+  # reaches io.
+  target_link_libraries(creepkit_io PUBLIC creepkit_core creepkit_analysis nlohmann_json::nlohmann_json
+                        PRIVATE creepkit_warnings creepkit_version HDF5::HDF5)
+endif()
