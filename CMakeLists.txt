@@ -19,6 +19,9 @@ cmake_dependent_option(CREEPKIT_BUILD_APPS "Build the command-line apps" ${PROJE
                        CREEPKIT_BUILD_IO OFF)
 cmake_dependent_option(CREEPKIT_BUILD_BENCHMARKS "Build the Google Benchmark programs (never run by ctest)"
                        ${PROJECT_IS_TOP_LEVEL} CREEPKIT_BUILD_IO OFF)
+# A parent project that adds creepkit with add_subdirectory does not install it unless it asks to.
+option(CREEPKIT_INSTALL "Install creepkit's headers, libraries, apps and CMake package (cmake/Install.cmake)"
+       ${PROJECT_IS_TOP_LEVEL})
 option(CREEPKIT_WARNINGS_AS_ERRORS "Compile creepkit's own sources with -Werror" ${PROJECT_IS_TOP_LEVEL})
 option(CREEPKIT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(CREEPKIT_FUZZ "Build the libFuzzer targets of tests/fuzz (Clang; everything instrumented with ASan + UBSan)" OFF)
@@ -27,6 +30,7 @@ if(CREEPKIT_FUZZ AND NOT CREEPKIT_BUILD_IO)
   message(FATAL_ERROR "CREEPKIT_FUZZ fuzzes the readers of creepkit::io: leave CREEPKIT_BUILD_IO on")
 endif()
 
+include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
 include(cmake/Version.cmake)
@@ -50,4 +54,7 @@ if(CREEPKIT_BUILD_TESTS OR CREEPKIT_FUZZ)
 endif()
 if(CREEPKIT_BUILD_BENCHMARKS AND benchmark_FOUND)
   add_subdirectory(bench)
+endif()
+if(CREEPKIT_INSTALL)
+  include(cmake/Install.cmake)
 endif()
