@@ -21,8 +21,8 @@ endforeach()
 
 # The headers: one include/ tree, creepkit/core/ holding the value types' and the dynamics' headers.
 set(_headers FILES_MATCHING PATTERN "*.hpp")
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/libcore/types/include/creepkit ${PROJECT_SOURCE_DIR}/libanalysis/include/creepkit
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${_headers})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/libcore/types/include/creepkit
+                  ${PROJECT_SOURCE_DIR}/libanalysis/include/creepkit DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${_headers})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/libcore/include/creepkit/core DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/creepkit
         ${_headers})
 if(CREEPKIT_BUILD_IO)
