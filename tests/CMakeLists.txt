@@ -155,3 +155,6 @@ add_test(NAME analysis_cannot_include_dynamics
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target analysis_boundary_probe)
 set_tests_properties(analysis_cannot_include_dynamics PROPERTIES LABELS fast
                      PASS_REGULAR_EXPRESSION "dynamics/backend\\.hpp[:']* (No such file|file not found)")
+
+# --- creepkit as an installed CMake package and as a subproject (label install) ---
+add_subdirectory(package)
