@@ -27,6 +27,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace creepkit::study {
@@ -276,8 +277,10 @@ inline void parse_group_packings(Section& s, const std::filesystem::path& base, 
   if (g.packings.empty() && g.seeds.empty())
     s.fail("packings", "", "give packings = FILE,... and/or seeds = S,... (the seeds are jammed after the files)");
   if (!g.seeds.empty() && g.n <= 0) s.fail("n", std::to_string(g.n), "seeds need n >= 1 grains to jam");
-  for (const auto& p : g.packings)
-    if (!std::filesystem::exists(p)) s.fail("packings", p.string(), "no such file");
+  for (const auto& p : g.packings) {
+    std::error_code ec;  // the non-throwing overload: a filesystem_error would carry the raw path
+    if (!std::filesystem::exists(p, ec)) s.fail("packings", p.string(), ec ? ec.message() : "no such file");
+  }
 }
 
 /// The runs: stresses, pilot, durations, frames, dissipation, time step, analysis times and checks.
