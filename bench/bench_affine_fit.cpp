@@ -3,7 +3,7 @@
 // grains sorted along a Morton (Z-order) curve of their lattice coordinates, as a sorted packing file
 // would be. Reports grains per second. Setup (points, neighbour list) outside the timed loop; fixed seeds.
 #include "creepkit/analysis/affine_fit.hpp"
-#include "creepkit/analysis/neighbor_list.hpp"
+#include "creepkit/analysis/neighborhoods.hpp"
 #include "creepkit/core/cell.hpp"
 
 #include <benchmark/benchmark.h>
@@ -21,7 +21,7 @@
 namespace {
 
 using creepkit::analysis::AffineFitResult;
-using creepkit::analysis::NeighborList;
+using creepkit::analysis::Neighborhoods;
 using creepkit::core::Cell;
 
 std::uint64_t spread_bits(std::uint64_t x) {  // 21 bits → every third bit
@@ -37,7 +37,7 @@ std::uint64_t spread_bits(std::uint64_t x) {  // 21 bits → every third bit
 struct System {
   Cell ca, cb;
   std::vector<Eigen::Vector3d> sa, sb;
-  NeighborList nl;
+  Neighborhoods nl;
 };
 
 const System& system_of(std::size_t n) {

@@ -75,14 +75,14 @@ void BM_CreepStep(benchmark::State& st) {
   const std::unique_ptr<ck::Integrator> integrator = ck::make_integrator("heun");
   ck::State x = c.state;
   integrator->step(x, c.protocol.dt, rates);  // warm-up: first list build and workspace sizing
-  const std::uint64_t builds0 = system.neighbor_list().n_builds();
+  const std::uint64_t builds0 = system.verlet_list().n_builds();
   for (auto _ : st) {
     integrator->step(x, c.protocol.dt, rates);
     benchmark::DoNotOptimize(x.cell);
   }
   st.counters["steps/s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
   st.counters["list_builds/step"] =
-      static_cast<double>(system.neighbor_list().n_builds() - builds0) / static_cast<double>(st.iterations());
+      static_cast<double>(system.verlet_list().n_builds() - builds0) / static_cast<double>(st.iterations());
   st.SetItemsProcessed(st.iterations() * st.range(0));
 }
 
@@ -99,10 +99,10 @@ void BM_RateEvaluation(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * st.range(0));
 }
 
-void BM_NeighborListBuild(benchmark::State& st) {
+void BM_VerletListBuild(benchmark::State& st) {
   set_threads(st);
   const Case& c = get_case(st.range(0));
-  ck::NeighborList nl(c.model.interaction_range(), c.protocol.skin);
+  ck::VerletList nl(c.model.interaction_range(), c.protocol.skin);
   for (auto _ : st) {
     nl.build(c.state.cell, c.state.s);
     benchmark::DoNotOptimize(nl.n_pairs());
@@ -182,7 +182,7 @@ void args(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_CreepStep)->Apply(args);
 BENCHMARK(BM_RateEvaluation)->Apply(args);
-BENCHMARK(BM_NeighborListBuild)->Apply(args);
+BENCHMARK(BM_VerletListBuild)->Apply(args);
 BENCHMARK(BM_HeunArithmetic)->Apply(args);
 BENCHMARK(BM_FrameEvaluation)->Apply(args);
 BENCHMARK(BM_FrameWrite)->Apply(args);

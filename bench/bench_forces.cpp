@@ -4,7 +4,7 @@
 // Counters: grains per second (items), contacts per grain (2 N_c / N), candidate pairs per grain.
 // Run: bench-forces --benchmark_filter=... ; threads are the second argument.
 #include "creepkit/core/contact/evaluate.hpp"
-#include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/verlet_list.hpp"
 #include "creepkit/core/random_packing.hpp"
 
 #include <benchmark/benchmark.h>
@@ -26,7 +26,7 @@ const ck::ContactModel& model() {
 
 struct Packing {
   ck::State state;
-  std::unique_ptr<ck::NeighborList> nl;
+  std::unique_ptr<ck::VerletList> nl;
 };
 
 const Packing& packing(std::int64_t n) {
@@ -42,7 +42,7 @@ const Packing& packing(std::int64_t n) {
     rp.seed = 42;
     p.state = ck::make_random_packing(rp, model());
   }
-  p.nl = std::make_unique<ck::NeighborList>(model().interaction_range(), ck::kDefaultSkin);
+  p.nl = std::make_unique<ck::VerletList>(model().interaction_range(), ck::kDefaultSkin);
   p.nl->build(p.state.cell, p.state.s);
   return cache.emplace(n, std::move(p)).first->second;
 }
@@ -129,10 +129,10 @@ void BM_FullListTwice(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * n);
 }
 
-void BM_NeighborListBuild(benchmark::State& st) {
+void BM_VerletListBuild(benchmark::State& st) {
   const Packing& p = packing(st.range(0));
   const ThreadScope threads(static_cast<int>(st.range(1)));
-  ck::NeighborList nl(model().interaction_range(), ck::kDefaultSkin);
+  ck::VerletList nl(model().interaction_range(), ck::kDefaultSkin);
   for (auto _ : st) {
     nl.build(p.state.cell, p.state.s);
     benchmark::DoNotOptimize(nl.n_pairs());
@@ -159,7 +159,7 @@ void sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_EvaluateConfiguration)->Apply(sizes);
 BENCHMARK(BM_EvaluateConfigurationLean)->Apply(sizes);
 BENCHMARK(BM_FullListTwice)->Apply(sizes);
-BENCHMARK(BM_NeighborListBuild)->Apply(sizes);
+BENCHMARK(BM_VerletListBuild)->Apply(sizes);
 BENCHMARK(BM_RebuildCheck)->Apply(sizes);
 
 BENCHMARK_MAIN();

@@ -6,7 +6,7 @@
 #include "cli.hpp"
 
 #include "creepkit/core/contact/evaluate.hpp"
-#include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/verlet_list.hpp"
 #include "creepkit/core/random_packing.hpp"
 #include "creepkit/core/state.hpp"
 #include "creepkit/io/packing_parameters.hpp"
@@ -153,7 +153,7 @@ int main(int argc, char** argv) {
       source = {{"random", random_n}, {"phi", phi}, {"seed", seed}};
     }
 
-    ck::NeighborList nl(model.interaction_range(), skin);
+    ck::VerletList nl(model.interaction_range(), skin);
     const auto tb = std::chrono::steady_clock::now();
     nl.build(state.cell, state.s);
     const double build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tb).count();

@@ -1,7 +1,7 @@
 #pragma once
 // The one-line notice creepkit-jam and creepkit-creep print on stderr the first time the neighbour list
 // uses a smaller skin than the one asked for, because the cell is too small for it (fitted_skin,
-// neighbor_list.hpp): "APP: skin reduced from 0.3 to 0.12 d_p: the cell's w_min/2 = 2.03 d_p leaves
+// verlet_list.hpp): "APP: skin reduced from 0.3 to 0.12 d_p: the cell's w_min/2 = 2.03 d_p leaves
 // 0.24 d_p above the contact range r_c = 1.73 d_p (results do not depend on the skin)". Printed once per
 // process, also with --quiet (it reports a changed setting, not progress).
 #include "creepkit/core/dynamics/backend.hpp"

@@ -27,7 +27,7 @@ bool min_eigen_above(const Eigen::Matrix3d& Y, double t) {
 
 }  // namespace
 
-const AffineFitResult& AffineFitter::fit(const NeighborList& nl, const core::Cell& cell_a,
+const AffineFitResult& AffineFitter::fit(const Neighborhoods& nl, const core::Cell& cell_a,
                                          std::span<const Eigen::Vector3d> su_a, const core::Cell& cell_b,
                                          std::span<const Eigen::Vector3d> su_b) {
   const std::size_t n = nl.size();
@@ -143,7 +143,7 @@ const AffineFitResult& AffineFitter::fit(const NeighborList& nl, const core::Cel
   return res;
 }
 
-AffineFitResult fit_affine(const NeighborList& nl, const core::Cell& cell_a, std::span<const Eigen::Vector3d> su_a,
+AffineFitResult fit_affine(const Neighborhoods& nl, const core::Cell& cell_a, std::span<const Eigen::Vector3d> su_a,
                            const core::Cell& cell_b, std::span<const Eigen::Vector3d> su_b,
                            const AffineFitOptions& options) {
   AffineFitter fitter(options);
@@ -151,7 +151,7 @@ AffineFitResult fit_affine(const NeighborList& nl, const core::Cell& cell_a, std
   return fitter.result();
 }
 
-AffineFitResult fit_affine(const NeighborList& neighbors, const PairedFrames& p, const AffineFitOptions& options) {
+AffineFitResult fit_affine(const Neighborhoods& neighbors, const PairedFrames& p, const AffineFitOptions& options) {
   return fit_affine(neighbors, p.cell_a, p.su_a, p.cell_b, p.su_b, options);
 }
 

@@ -84,7 +84,7 @@ State make_random_packing(const RandomPackingParams& params, const ContactModel&
   State state = make_state(cell, s, q);
   sort_grains_spatially(state);  // memory locality of the force loop (spatial_order.hpp)
 
-  NeighborList nl(model.interaction_range(), params.skin);
+  VerletList nl(model.interaction_range(), params.skin);
   nl.build(state.cell, state.s);
   const double R = model.shapes.front().circumradius();
   const double mu = params.mobility;  // [d_p / (Y d_p²)]

@@ -3,7 +3,7 @@
 // "realistic" per-grain γ from actual local affine fits of a noisy affine + smooth displacement field on a
 // hard-core point set.
 #include "creepkit/analysis/affine_fit.hpp"
-#include "creepkit/analysis/neighbor_list.hpp"
+#include "creepkit/analysis/neighborhoods.hpp"
 #include "creepkit/core/cell.hpp"
 #include "support/random_draws.hpp"
 

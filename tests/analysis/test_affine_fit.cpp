@@ -1,5 +1,5 @@
 #include "creepkit/analysis/affine_fit.hpp"
-#include "creepkit/analysis/neighbor_list.hpp"
+#include "creepkit/analysis/neighborhoods.hpp"
 #include "creepkit/core/strain.hpp"
 
 #include "analysis_test_support.hpp"
@@ -33,7 +33,7 @@ Eigen::Matrix3d some_affine_map() {
 struct PairVectors {
   std::vector<Eigen::Vector3d> da, db;
 };
-PairVectors pair_vectors(const NeighborList& nl, std::size_t i, const core::Cell& ca,
+PairVectors pair_vectors(const Neighborhoods& nl, std::size_t i, const core::Cell& ca,
                          const std::vector<Eigen::Vector3d>& sa, const core::Cell& cb,
                          const std::vector<Eigen::Vector3d>& sb) {
   PairVectors pv;
@@ -51,7 +51,7 @@ TEST(AffineFit, HomogeneousMapOfPointsAndCellIsRecoveredExactly) {
   const Eigen::Matrix3d A = some_affine_map();
   const core::Cell cb = core::Cell::from_h(A * ca.h());
   const auto sa = uniform_lattice_points(300, 11);
-  const NeighborList nl = neighbors_within(ca, sa, 1.6);
+  const Neighborhoods nl = neighbors_within(ca, sa, 1.6);
   const AffineFitResult r = fit_affine(nl, ca, sa, cb, sa);  // lattice coordinates move with the cell
   const Eigen::Matrix3d E = 0.5 * (A.transpose() * A - Eigen::Matrix3d::Identity());
   const core::StrainInvariants inv = core::strain_invariants(E);
@@ -86,7 +86,7 @@ TEST(AffineFit, PairsCrossingTheBoundaryKeepTheirImageFixedAtTa) {
     sa[i] += off;
     sb[i] += off;
   }
-  const NeighborList nl = neighbors_within(ca, sa, 2.0);
+  const Neighborhoods nl = neighbors_within(ca, sa, 2.0);
   int crossing = 0, changed_image = 0;
   for (std::size_t i = 0; i < sa.size(); ++i)
     for (const std::int32_t j : nl.row(i)) {
@@ -122,7 +122,7 @@ TEST(AffineFit, MatchesTheDefinitionOnNonAffineDisplacements) {
   std::vector<Eigen::Vector3d> sb(sa.size());
   for (std::size_t i = 0; i < sa.size(); ++i)
     sb[i] = sa[i] + cb.h_inv() * creepkit::test::draw_vector3(nd, rng);
-  const NeighborList nl = neighbors_within(ca, sa, 1.7);
+  const Neighborhoods nl = neighbors_within(ca, sa, 1.7);
   const AffineFitResult r = fit_affine(nl, ca, sa, cb, sb);
   int checked = 0;
   for (std::size_t i = 0; i < sa.size(); ++i) {
@@ -159,7 +159,7 @@ TEST(AffineFit, ResidualIsTheProjectorOfTheStackedNoise) {
     eta[i] = creepkit::test::draw_vector3(nd, rng);
     sb[i] = sa[i] + cb.h_inv() * eta[i];
   }
-  const NeighborList nl = neighbors_within(ca, sa, 1.6);
+  const Neighborhoods nl = neighbors_within(ca, sa, 1.6);
   const AffineFitResult r = fit_affine(nl, ca, sa, cb, sb);
   for (std::size_t i = 0; i < sa.size(); ++i) {
     if (!r.valid[i]) continue;
@@ -179,8 +179,8 @@ TEST(AffineFit, ResidualIsTheProjectorOfTheStackedNoise) {
   }
 }
 
-NeighborList star(const std::vector<std::array<std::int32_t, 2>>& pairs, std::size_t n) {
-  return neighbor_list_from_pairs(n, pairs);
+Neighborhoods star(const std::vector<std::array<std::int32_t, 2>>& pairs, std::size_t n) {
+  return neighborhoods_from_pairs(n, pairs);
 }
 
 TEST(AffineFit, TooFewAndCoplanarNeighboursAreFlaggedWithNaN) {
@@ -199,7 +199,7 @@ TEST(AffineFit, TooFewAndCoplanarNeighboursAreFlaggedWithNaN) {
     s.push_back(lat(c, c + 1, c));
     s.push_back(lat(c, c, c + z));
   }
-  const NeighborList nl = star({{0, 1}, {0, 2}, {3, 4}, {3, 5}, {3, 6}, {3, 7}, {8, 9}, {8, 10}, {8, 11},
+  const Neighborhoods nl = star({{0, 1}, {0, 2}, {3, 4}, {3, 5}, {3, 6}, {3, 7}, {8, 9}, {8, 10}, {8, 11},
                                 {12, 13}, {12, 14}, {12, 15}},
                                s.size());
   const AffineFitResult r = fit_affine(nl, cell, s, cell, s);
@@ -225,7 +225,7 @@ TEST(AffineFit, ScalarsWithoutTensorsEqualThoseWithTensors) {
   const auto sa = uniform_lattice_points(200, 4);
   auto sb = sa;
   for (std::size_t i = 0; i < sb.size(); ++i) sb[i] += Eigen::Vector3d(1e-3 * std::sin(7.0 * i), 0.0, 2e-3 * std::cos(3.0 * i));
-  const NeighborList nl = neighbors_within(ca, sa, 1.6);
+  const Neighborhoods nl = neighbors_within(ca, sa, 1.6);
   const AffineFitResult full = fit_affine(nl, ca, sa, ca, sb);
   AffineFitOptions o;
   o.store_tensors = false;
@@ -246,7 +246,7 @@ TEST(AffineFit, ResultsAreBitwiseIdenticalOnOneTwoAndFourThreads) {
   std::normal_distribution<double> nd(0.0, 1e-3);
   auto sb = sa;
   for (auto& x : sb) x += creepkit::test::draw_vector3(nd, rng);
-  const NeighborList nl = neighbors_within(ca, sa, 1.5);
+  const Neighborhoods nl = neighbors_within(ca, sa, 1.5);
   const int saved = omp_get_max_threads();
   std::vector<AffineFitResult> res;
   for (const int t : {1, 2, 4}) {
@@ -264,7 +264,7 @@ TEST(AffineFit, ResultsAreBitwiseIdenticalOnOneTwoAndFourThreads) {
 
 TEST(AffineFit, RejectsMismatchedSizes) {
   const core::Cell c;
-  const NeighborList nl = neighbor_list_from_pairs(3, std::vector<std::array<std::int32_t, 2>>{{0, 1}});
+  const Neighborhoods nl = neighborhoods_from_pairs(3, std::vector<std::array<std::int32_t, 2>>{{0, 1}});
   const std::vector<Eigen::Vector3d> s3(3, Eigen::Vector3d::Zero()), s2(2, Eigen::Vector3d::Zero());
   EXPECT_THROW(fit_affine(nl, c, s3, c, s2), std::invalid_argument);
 }

@@ -2,7 +2,7 @@
 #include "creepkit/analysis/cumulative_nonaffine.hpp"
 #include "creepkit/analysis/local_rates.hpp"
 #include "creepkit/analysis/macro_strain.hpp"
-#include "creepkit/analysis/neighbor_list.hpp"
+#include "creepkit/analysis/neighborhoods.hpp"
 #include "creepkit/analysis/paired_frames.hpp"
 #include "creepkit/analysis/rotation_measure.hpp"
 #include "creepkit/analysis/statistics.hpp"
@@ -65,7 +65,7 @@ TEST(CumulativeNonaffine, FromFittedFramesWithKnownNonAffineMotion) {
     const PairedFrames p = pair_frames(fa, fb);
     std::vector<std::array<std::int32_t, 2>> star;
     for (std::int32_t j = 1; j < 7; ++j) star.push_back({0, j});
-    const NeighborList nl = neighbor_list_from_pairs(7, star);
+    const Neighborhoods nl = neighborhoods_from_pairs(7, star);
     const AffineFitResult fit = fit_affine(nl, p);
     ASSERT_EQ(fit.n_invalid, 6);  // leaves have one neighbour
     const double d2 = delta[k] * delta[k] / (1.0 + (1.0 + p_acc) * (1.0 + p_acc));

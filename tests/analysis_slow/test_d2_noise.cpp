@@ -1,7 +1,7 @@
 // Statistical check of E[D²_i] under Gaussian position noise at t_b (docs/d2-noise.md):
 //   E[D²_i] = 3σ² (2 n_i − 3 − sᵀ Y⁻¹ s),   s = Σ_j d_ij(t_a),  Y = Σ_j d_ij(t_a) d_ij(t_a)ᵀ.
 #include "creepkit/analysis/affine_fit.hpp"
-#include "creepkit/analysis/neighbor_list.hpp"
+#include "creepkit/analysis/neighborhoods.hpp"
 
 #include "../analysis/analysis_test_support.hpp"
 #include "support/random_draws.hpp"
@@ -29,7 +29,7 @@ TEST(D2Noise, ExpectationMatchesTheDerivationOverManyRealisations) {
   const core::Cell cb = core::Cell::from_h(A * ca.h());
   const auto sa = test::hard_core_points(ca, 420, 0.9, 3);
   ASSERT_EQ(sa.size(), 420u);
-  const NeighborList nl = neighbors_within(ca, sa, 1.55);
+  const Neighborhoods nl = neighbors_within(ca, sa, 1.55);
   const std::size_t n = sa.size();
 
   std::vector<GrainGeometry> geo(n);

@@ -281,11 +281,11 @@ TEST(EvaluateConfiguration, NewtonsThirdLawHoldsToRoundOff) {
   }
 }
 
-TEST(EvaluateConfiguration, NeighborListForcesEqualAllPairsBitwise) {
+TEST(EvaluateConfiguration, VerletListForcesEqualAllPairsBitwise) {
   const State st0 = small_packing(true);
   const BruteForce b0 = brute_force(st0, creepkit::test::octahedra());
   for (double skin : {0.0, 0.1, 0.3}) {
-    NeighborList nl(creepkit::test::octahedra().interaction_range(), skin);
+    VerletList nl(creepkit::test::octahedra().interaction_range(), skin);
     nl.build(st0.cell, st0.s);
     EvaluationOptions opt;
     opt.check_neighbor_list = skin > 0.0;
@@ -301,7 +301,7 @@ TEST(EvaluateConfiguration, NeighborListForcesEqualAllPairsBitwise) {
     EXPECT_LT((ev.sigma_c * st0.cell.volume() - b0.virial).norm(), 1e-13 * b0.virial.norm());
   }
   // After moving grains within the allowed drift (no rebuild), the old list still gives the exact answer.
-  NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.3);
+  VerletList nl(creepkit::test::octahedra().interaction_range(), 0.3);
   nl.build(st0.cell, st0.s);
   State st = st0;
   std::mt19937_64 rng(3);
@@ -336,7 +336,7 @@ State overlapping_random_grains(std::uint64_t seed) {
 
 TEST(EvaluateConfiguration, ResultsBitwiseIndependentOfThreadCount) {
   const State st = thread_count_test::overlapping_random_grains(21);
-  NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.3);
+  VerletList nl(creepkit::test::octahedra().interaction_range(), 0.3);
   nl.build(st.cell, st.s);
   const int saved = omp_get_max_threads();
   std::vector<Evaluation> ev;
@@ -369,7 +369,7 @@ TEST(EvaluateConfiguration, ResultsBitwiseIndependentOfThreadCount) {
 // more threads gather from per-pair slots: the same order of additions, so the same bits.
 TEST(EvaluateConfiguration, ForcesWithoutContactListBitwiseIndependentOfThreadCount) {
   const State st = thread_count_test::overlapping_random_grains(22);
-  NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.3);
+  VerletList nl(creepkit::test::octahedra().interaction_range(), 0.3);
   nl.build(st.cell, st.s);
   EvaluationOptions lean;
   lean.collect_contacts = false;
@@ -418,9 +418,9 @@ TEST(EvaluateConfiguration, NonFiniteResultsAreFlaggedPerGrainNotThrown) {
   EXPECT_FALSE(ev.ok());
 }
 
-TEST(EvaluateConfiguration, RejectsStaleOrMismatchedNeighborList) {
+TEST(EvaluateConfiguration, RejectsStaleOrMismatchedVerletList) {
   State st = small_packing(false);
-  NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.2);
+  VerletList nl(creepkit::test::octahedra().interaction_range(), 0.2);
   nl.build(st.cell, st.s);
   st.s[0] = Cell::wrap(st.s[0] + st.cell.h_inv() * Vector3d(0.15, 0.0, 0.0));  // > skin/2
   try {
@@ -429,7 +429,7 @@ TEST(EvaluateConfiguration, RejectsStaleOrMismatchedNeighborList) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("stale"));
   }
-  NeighborList short_range(1.0, 0.2);
+  VerletList short_range(1.0, 0.2);
   short_range.build(st.cell, st.s);
   EXPECT_THROW((void)evaluate_configuration(st, creepkit::test::octahedra(), short_range), std::invalid_argument);
   State fewer = st;

@@ -3,7 +3,7 @@
 // and its independence of the thread count.
 #include "contact/evaluation_path.hpp"
 #include "creepkit/core/contact/evaluate.hpp"
-#include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/verlet_list.hpp"
 #include "creepkit/core/random_packing.hpp"
 #include "support/models.hpp"
 
@@ -18,7 +18,7 @@ namespace {
 
 // The same model on the GrainGeometry path (the path of a model with any non-octahedron shape), whose
 // octahedron pairs still dispatch to the octahedron kernel.
-Evaluation on_grain_geometry_path(const State& st, const ContactModel& m, const NeighborList& nl) {
+Evaluation on_grain_geometry_path(const State& st, const ContactModel& m, const VerletList& nl) {
   Evaluation e;
   EvaluationWorkspace ws;
   creepkit::core::detail::evaluate_configuration_on_path(st, m, nl, e, ws, EvaluationOptions{},
@@ -62,7 +62,7 @@ void expect_bitwise_equal(const Evaluation& a, const Evaluation& b) {
 
 TEST(EvaluateOctahedra, CompactPathEqualsGrainGeometryPathBitwise) {
   const State& st = packing();
-  NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.3);
+  VerletList nl(creepkit::test::octahedra().interaction_range(), 0.3);
   nl.build(st.cell, st.s);
   const Evaluation compact = evaluate_configuration(st, creepkit::test::octahedra(), nl);
   const Evaluation general = on_grain_geometry_path(st, creepkit::test::octahedra(), nl);
@@ -73,7 +73,7 @@ TEST(EvaluateOctahedra, CompactPathEqualsGrainGeometryPathBitwise) {
 
 TEST(EvaluateOctahedra, CompactPathIsBitwiseIndependentOfThreadCount) {
   const State& st = packing();
-  NeighborList nl(creepkit::test::octahedra().interaction_range(), 0.3);
+  VerletList nl(creepkit::test::octahedra().interaction_range(), 0.3);
   nl.build(st.cell, st.s);
   const int saved = omp_get_max_threads();
   std::vector<Evaluation> ev;

@@ -1,11 +1,11 @@
-// Neighbour lists whose skin shrinks to fit the cell (SkinFit::kShrinkToFit, neighbor_list.hpp): the
+// Neighbour lists whose skin shrinks to fit the cell (SkinFit::kShrinkToFit, verlet_list.hpp): the
 // fitted skin is the requested one where it fits and half the room above r_c otherwise; such a list holds
 // every pair within r_c (O(N²) over explicit images) and refits as the cell shrinks; a cell below r_c is
 // refused naming N; skin 0 rebuilds on any motion; evaluations do not depend on the fitted skin. And the
 // a-priori bound on jammed cells (jammed_cell_bound.hpp): the smallest N against its defining inequality.
 #include "creepkit/core/contact/evaluate.hpp"
 #include "creepkit/core/dynamics/jammed_cell_bound.hpp"
-#include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/verlet_list.hpp"
 #include "creepkit/core/random_packing.hpp"
 
 #include <gmock/gmock.h>
@@ -50,7 +50,7 @@ PairSet brute_pairs(const Cell& cell, const std::vector<Vector3d>& s, double r) 
 }
 
 // The list's pairs that are closer than r now.
-PairSet listed_within(const NeighborList& nl, const Cell& cell, const std::vector<Vector3d>& s, double r) {
+PairSet listed_within(const VerletList& nl, const Cell& cell, const std::vector<Vector3d>& s, double r) {
   PairSet out;
   for (std::int64_t p = 0; p < nl.n_pairs(); ++p) {
     const auto i = static_cast<std::size_t>(nl.half_i()[static_cast<std::size_t>(p)]);
@@ -72,8 +72,8 @@ TEST(FittedSkin, IsTheRequestedSkinWhereItFitsAndHalfTheRoomElsewhere) {
 TEST(ShrinkToFitList, HoldsEveryPairWithinTheContactRangeAsTheCellShrinks) {
   const double r_c = 1.7;
   const std::vector<Vector3d> s = random_s(60, 5);
-  NeighborList nl(r_c, 0.3, SkinFit::kShrinkToFit);
-  NeighborList fixed(r_c, 0.3);
+  VerletList nl(r_c, 0.3, SkinFit::kShrinkToFit);
+  VerletList fixed(r_c, 0.3);
   for (double L : {4.6, 4.2, 4.0, 3.8, 3.6, 3.45}) {  // w_min/2 from 2.3 (0.3 fits) down to 1.725
     const Cell cell = Cell::from_lammps(L, L * 1.05, L * 1.1, 0.0, 0.0, 0.0);
     nl.update(cell, s);  // rebuilds only once the shrinking cell has left the list's reach
@@ -94,7 +94,7 @@ TEST(ShrinkToFitList, HoldsEveryPairWithinTheContactRangeAsTheCellShrinks) {
 
 TEST(ShrinkToFitList, RefusesACellBelowTheContactRangeNamingN) {
   const std::vector<Vector3d> s = random_s(20, 2);
-  NeighborList nl(1.7, 0.3, SkinFit::kShrinkToFit);
+  VerletList nl(1.7, 0.3, SkinFit::kShrinkToFit);
   const Cell small = Cell::from_lammps(3.4, 4.0, 4.0, 0.0, 0.0, 0.0);  // w_min/2 = 1.7 = r_c
   try {
     nl.build(small, s);
@@ -108,7 +108,7 @@ TEST(ShrinkToFitList, RefusesACellBelowTheContactRangeNamingN) {
 TEST(ShrinkToFitList, WithSkinZeroRebuildsWheneverAGrainMoves) {
   std::vector<Vector3d> s = random_s(30, 9);
   const Cell cell = Cell::from_lammps(5.0, 5.0, 5.0, 0.0, 0.0, 0.0);
-  NeighborList nl(1.7, 0.0, SkinFit::kShrinkToFit);
+  VerletList nl(1.7, 0.0, SkinFit::kShrinkToFit);
   nl.build(cell, s);
   EXPECT_EQ(nl.skin(), 0.0);
   EXPECT_TRUE(nl.needs_rebuild(cell, s));  // d_allow = 0: every evaluation rebuilds
@@ -129,7 +129,7 @@ TEST(ShrinkToFitList, EvaluationsDoNotDependOnTheFittedSkin) {
   p.skin = 0.05;
   const State x = make_random_packing(p, m);
   ASSERT_GT(m.interaction_range() + 0.6, 0.5 * x.cell.min_width());  // 0.6 does not fit: the skin shrinks
-  NeighborList shrunk(m.interaction_range(), 0.6, SkinFit::kShrinkToFit), exact(m.interaction_range(), 0.0);
+  VerletList shrunk(m.interaction_range(), 0.6, SkinFit::kShrinkToFit), exact(m.interaction_range(), 0.0);
   shrunk.build(x.cell, x.s);
   exact.build(x.cell, x.s);
   ASSERT_LT(shrunk.skin(), 0.6);

@@ -2,7 +2,7 @@
 // N = 4096 packing against an O(N²) all-pairs loop (bitwise), thread-count independence, finite
 // differences, and neighbour-list completeness under deformation against O(N²) brute force.
 #include "creepkit/core/contact/evaluate.hpp"
-#include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/verlet_list.hpp"
 #include "creepkit/core/random_packing.hpp"
 #include "support/random_draws.hpp"
 
@@ -58,7 +58,7 @@ TEST(EvaluateLarge, ForcesEqualAllPairsLoopBitwise) {
   const std::size_t n = st.size();
   std::vector<GrainGeometry> g(n);
   for (std::size_t i = 0; i < n; ++i) g[i] = make_grain_geometry(octahedra().shapes[0], st.q[i]);
-  NeighborList nl(octahedra().interaction_range(), 0.3);
+  VerletList nl(octahedra().interaction_range(), 0.3);
   nl.build(st.cell, st.s);
   const Evaluation ev = evaluate_configuration(st, octahedra(), nl);
   ASSERT_TRUE(ev.ok());
@@ -91,7 +91,7 @@ TEST(EvaluateLarge, ForcesEqualAllPairsLoopBitwise) {
 
 TEST(EvaluateLarge, BitwiseIdenticalOnOneTwoAndFourThreads) {
   const State& st = large_packing();
-  NeighborList nl(octahedra().interaction_range(), 0.3);
+  VerletList nl(octahedra().interaction_range(), 0.3);
   nl.build(st.cell, st.s);
   const int saved = omp_get_max_threads();
   std::vector<Evaluation> ev;
@@ -148,7 +148,7 @@ TEST(EvaluateLarge, ForcesAndVirialMatchFiniteDifferences) {
   }
 }
 
-TEST(NeighborListLarge, StaysCompleteUnderDeformationAgainstBruteForce) {
+TEST(VerletListLarge, StaysCompleteUnderDeformationAgainstBruteForce) {
   std::mt19937_64 rng(77);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> g(0.0, 1.0);
@@ -160,7 +160,7 @@ TEST(NeighborListLarge, StaysCompleteUnderDeformationAgainstBruteForce) {
       0.0, 17.0, 4.0,    //
       0.0, 0.0, 19.0;
   const double r_c = 1.7320508075688772;
-  NeighborList nl(r_c, 0.3);
+  VerletList nl(r_c, 0.3);
   nl.build(Cell::from_h(h), s);
   Matrix3d L;
   L << -0.001, 0.004, 0.0,  //

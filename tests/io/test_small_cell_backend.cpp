@@ -1,6 +1,6 @@
 // Creep in a cell too small for the requested neighbour-list skin, on the committed N = 64 packing
 // (tests/data/packings/oct_n64_p1e-3_s3.h5, w_min/2 ≈ 1.95 d_p against r_c ≈ 1.73 d_p): the backend
-// shrinks the skin (fitted_skin, neighbor_list.hpp) and produces bit for bit the stream of a run whose
+// shrinks the skin (fitted_skin, verlet_list.hpp) and produces bit for bit the stream of a run whose
 // skin fits; the checkpoints record the skin that fits their state; a resume of such a run reproduces the
 // uninterrupted one bit for bit.
 #include "creepkit/core/dynamics/builtin_backend.hpp"

@@ -69,7 +69,7 @@ void ContactModel::validate() const {
 namespace evaluation_phases {
 
 // Throws std::invalid_argument on a bad state, model or list (the one validation of an evaluation).
-void validate_inputs(const State& state, const ContactModel& model, const NeighborList& nl,
+void validate_inputs(const State& state, const ContactModel& model, const VerletList& nl,
                      const EvaluationOptions& options) {
   model.validate();
   state.validate(static_cast<std::int32_t>(model.shapes.size()));
@@ -77,7 +77,7 @@ void validate_inputs(const State& state, const ContactModel& model, const Neighb
   if (!nl.built() || nl.size() != n)
     throw std::invalid_argument("evaluate_configuration: neighbour list " +
                                 std::string(nl.built() ? "built for N = " + std::to_string(nl.size()) : "not built") +
-                                ", state has N = " + std::to_string(n) + " (call NeighborList::update first)");
+                                ", state has N = " + std::to_string(n) + " (call VerletList::update first)");
   if (nl.interaction_range() < model.interaction_range())
     throw std::invalid_argument("evaluate_configuration: neighbour-list interaction range " +
                                 format_number(nl.interaction_range()) + " [d_p] < contact range 2 R_max = " +
@@ -85,7 +85,7 @@ void validate_inputs(const State& state, const ContactModel& model, const Neighb
   if (options.check_neighbor_list && nl.needs_rebuild(state.cell, state.s))
     throw std::invalid_argument("evaluate_configuration: neighbour list is stale for this state (a grain moved "
                                 "by more than the allowed drift " + format_number(nl.allowed_drift(state.cell)) +
-                                " [d_p] since the last build; call NeighborList::update first)");
+                                " [d_p] since the last build; call VerletList::update first)");
   // Minimum image must be exact for every interacting pair.
   state.cell.check_cutoff(model.interaction_range(), "contact range 2 R_max");
 }
@@ -94,7 +94,7 @@ void validate_inputs(const State& state, const ContactModel& model, const Neighb
 struct Pass {
   const State& state;
   const ContactModel& model;
-  const NeighborList& nl;
+  const VerletList& nl;
   const EvaluationOptions& options;
   Evaluation& out;
   EvaluationWorkspace& ws;
@@ -508,7 +508,7 @@ void collect_contact_list(const Pass& e) {
 }
 
 // The evaluation, phase by phase, on the per-grain path `path`.
-void evaluate(const State& state, const ContactModel& model, const NeighborList& nl, Evaluation& out,
+void evaluate(const State& state, const ContactModel& model, const VerletList& nl, Evaluation& out,
               EvaluationWorkspace& ws, const EvaluationOptions& options, detail::GrainPath path) {
   validate_inputs(state, model, nl, options);
   const std::int64_t n = static_cast<std::int64_t>(state.size());
@@ -539,18 +539,18 @@ void evaluate(const State& state, const ContactModel& model, const NeighborList&
 
 }  // namespace evaluation_phases
 
-void evaluate_configuration(const State& state, const ContactModel& model, const NeighborList& nl,
+void evaluate_configuration(const State& state, const ContactModel& model, const VerletList& nl,
                             Evaluation& out, EvaluationWorkspace& ws, const EvaluationOptions& options) {
   evaluation_phases::evaluate(state, model, nl, out, ws, options, detail::GrainPath::automatic);
 }
 
-void detail::evaluate_configuration_on_path(const State& state, const ContactModel& model, const NeighborList& nl,
+void detail::evaluate_configuration_on_path(const State& state, const ContactModel& model, const VerletList& nl,
                                             Evaluation& out, EvaluationWorkspace& ws,
                                             const EvaluationOptions& options, GrainPath path) {
   evaluation_phases::evaluate(state, model, nl, out, ws, options, path);
 }
 
-Evaluation evaluate_configuration(const State& state, const ContactModel& model, const NeighborList& nl,
+Evaluation evaluate_configuration(const State& state, const ContactModel& model, const VerletList& nl,
                                   const EvaluationOptions& options) {
   Evaluation out;
   EvaluationWorkspace ws;
@@ -560,7 +560,7 @@ Evaluation evaluate_configuration(const State& state, const ContactModel& model,
 
 Evaluation evaluate_configuration(const State& state, const ContactModel& model, const EvaluationOptions& options) {
   model.validate();
-  NeighborList nl(model.interaction_range(), 0.0);
+  VerletList nl(model.interaction_range(), 0.0);
   nl.build(state.cell, state.s);
   EvaluationOptions opt = options;
   opt.check_neighbor_list = false;  // just built for exactly this state (with skin 0 it is never "valid")

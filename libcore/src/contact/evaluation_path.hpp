@@ -12,7 +12,7 @@ namespace creepkit::core::detail {
 enum class GrainPath { automatic, grain_geometry };
 
 /// evaluate_configuration (same contract) on the per-grain path `path`.
-void evaluate_configuration_on_path(const State& state, const ContactModel& model, const NeighborList& nl,
+void evaluate_configuration_on_path(const State& state, const ContactModel& model, const VerletList& nl,
                                     Evaluation& out, EvaluationWorkspace& workspace, const EvaluationOptions& options,
                                     GrainPath path);
 

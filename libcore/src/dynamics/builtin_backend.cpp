@@ -276,7 +276,7 @@ CreepResult OverdampedBackend::creep(const CreepProtocol& p, const CreepStart& s
     CheckpointInfo ci;
     ci.point = &point;
     ci.final = final;
-    ci.skin = system.neighbor_list().skin_for(x.cell).skin;
+    ci.skin = system.verlet_list().skin_for(x.cell).skin;
     for (Observer* o : observers) o->on_checkpoint(ci);
   };
   auto finish = [&](bool completed) {
@@ -322,7 +322,7 @@ CreepResult OverdampedBackend::creep(const CreepProtocol& p, const CreepStart& s
       if (t_frame <= t_event) emit_frame(frames.next().kind);
       if (t_series <= t_event) emit_sample();
     }
-    const Progress pr = creep_progress(p, x, h0, steps_since_checkpoint, system.neighbor_list().skin_in_use());
+    const Progress pr = creep_progress(p, x, h0, steps_since_checkpoint, system.verlet_list().skin_in_use());
     const Action a = strongest(observers, pr);
     if (a != Action::kContinue) {
       checkpoint(false);

@@ -2,7 +2,7 @@
 #include "creepkit/core/format.hpp"
 
 #include "creepkit/core/dynamics/overdamped.hpp"
-#include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/verlet_list.hpp"
 #include "creepkit/core/orientation.hpp"
 
 #include <cmath>
@@ -106,7 +106,7 @@ JammingReport jam(State& x, const ContactModel& m, const JammingParams& p, const
   m.validate();
   if (hooks.resume) x = hooks.resume->state;
   x.validate(static_cast<std::int32_t>(m.shapes.size()));
-  NeighborList nl(m.interaction_range(), p.skin, SkinFit::kShrinkToFit);
+  VerletList nl(m.interaction_range(), p.skin, SkinFit::kShrinkToFit);
   Evaluation ev;
   EvaluationWorkspace ws;
   EvaluationOptions eo;
@@ -214,7 +214,7 @@ void rotate_to_symmetric_gauge(State& x) {
 
 double steepest_descent(State& x, const ContactModel& m, double P, double step, std::int64_t iterations, double skin,
                         CellUpdate mode) {
-  NeighborList nl(m.interaction_range(), skin, SkinFit::kShrinkToFit);
+  VerletList nl(m.interaction_range(), skin, SkinFit::kShrinkToFit);
   Evaluation ev;
   EvaluationWorkspace ws;
   EvaluationOptions eo;

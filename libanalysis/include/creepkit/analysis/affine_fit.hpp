@@ -1,7 +1,7 @@
 #pragma once
 // Per-grain best-fit affine map and non-affine residual (Falk & Langer 1998; docs/model.md §7.1–§7.2).
 //
-// For grain i with neighbours N_i (NeighborList, fixed at t_a):
+// For grain i with neighbours N_i (Neighborhoods, fixed at t_a):
 //   n_ij    = round(s^u_j(t_a) − s^u_i(t_a))                 periodic image fixed at t_a
 //   d_ij(t) = h(t) (s^u_j(t) − s^u_i(t) − n_ij)               [d_p], at t = t_a and t = t_b
 //   X_i = Σ_j d_ij(t_b) ⊗ d_ij(t_a),  Y_i = Σ_j d_ij(t_a) ⊗ d_ij(t_a)                        [d_p²]
@@ -17,7 +17,7 @@
 // Per-grain displacements are formed as h_b (s_b − s_a) + (h_b − h_a) s_a. Y_i⁻¹ by Eigen's checked
 // 3×3 inverse. OpenMP over grains; each thread writes only its own grains, so results are bitwise
 // identical for any thread count.
-#include "creepkit/analysis/neighbor_list.hpp"
+#include "creepkit/analysis/neighborhoods.hpp"
 #include "creepkit/analysis/paired_frames.hpp"
 #include "creepkit/core/cell.hpp"
 
@@ -54,12 +54,12 @@ inline constexpr int kMinNeighbors = 3;
 
 /// Fits every grain. su_a, su_b: unwrapped lattice coordinates at t_a and t_b, same (ascending-id) order
 /// as the neighbour list. Throws std::invalid_argument if the sizes differ or a coordinate is not finite.
-AffineFitResult fit_affine(const NeighborList& neighbors, const core::Cell& cell_a,
+AffineFitResult fit_affine(const Neighborhoods& neighbors, const core::Cell& cell_a,
                            std::span<const Eigen::Vector3d> su_a, const core::Cell& cell_b,
                            std::span<const Eigen::Vector3d> su_b, const AffineFitOptions& options = {});
 
 /// fit_affine(neighbors, p.cell_a, p.su_a, p.cell_b, p.su_b, options).
-AffineFitResult fit_affine(const NeighborList& neighbors, const PairedFrames& p,
+AffineFitResult fit_affine(const Neighborhoods& neighbors, const PairedFrames& p,
                            const AffineFitOptions& options = {});
 
 /// The same fit with buffers kept between calls: for a trajectory of many frame pairs of N grains, only
@@ -70,10 +70,10 @@ class AffineFitter {
   explicit AffineFitter(const AffineFitOptions& options = {}) : options_(options) {}
   /// Fits and returns the result held by this object (valid until the next call). Same preconditions
   /// and exceptions as fit_affine().
-  const AffineFitResult& fit(const NeighborList& neighbors, const core::Cell& cell_a,
+  const AffineFitResult& fit(const Neighborhoods& neighbors, const core::Cell& cell_a,
                              std::span<const Eigen::Vector3d> su_a, const core::Cell& cell_b,
                              std::span<const Eigen::Vector3d> su_b);
-  const AffineFitResult& fit(const NeighborList& neighbors, const PairedFrames& p) {
+  const AffineFitResult& fit(const Neighborhoods& neighbors, const PairedFrames& p) {
     return fit(neighbors, p.cell_a, p.su_a, p.cell_b, p.su_b);
   }
   const AffineFitResult& result() const { return result_; }

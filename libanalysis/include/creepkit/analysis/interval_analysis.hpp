@@ -11,7 +11,7 @@
 #include "creepkit/analysis/density_histogram.hpp"
 #include "creepkit/analysis/gaussian_fit.hpp"
 #include "creepkit/analysis/local_rates.hpp"
-#include "creepkit/analysis/neighbor_list.hpp"
+#include "creepkit/analysis/neighborhoods.hpp"
 #include "creepkit/analysis/paired_frames.hpp"
 #include "creepkit/core/frame.hpp"
 
@@ -56,7 +56,7 @@ IntervalStatistics interval_statistics(const PairedFrames& frames, const AffineF
 
 struct IntervalAnalysis {
   PairedFrames frames;      ///< grains in ascending-id order
-  NeighborList neighbors;   ///< fixed at t_a
+  Neighborhoods neighbors;   ///< fixed at t_a
   AffineFitResult fit;      ///< per grain
   IntervalStatistics stats; ///< per pair
 };
@@ -75,7 +75,7 @@ class IntervalAnalyzer {
 
   struct Result {
     PairedFrames frames;                     ///< grains in ascending-id order
-    NeighborList neighbors;                  ///< fixed at t_a
+    Neighborhoods neighbors;                  ///< fixed at t_a
     const AffineFitResult* fit = nullptr;    ///< per grain, held by the analyzer (valid until the next call)
     std::optional<IntervalStatistics> stats; ///< absent if fewer than 2 grains are valid
   };

@@ -31,7 +31,7 @@
 #include "creepkit/core/contact/contact_type.hpp"
 #include "creepkit/core/contact/octahedron_kernel.hpp"
 #include "creepkit/core/contact/pair_kernel.hpp"
-#include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/verlet_list.hpp"
 #include "creepkit/core/shapes/convex_polyhedron.hpp"
 #include "creepkit/core/shapes/grain_geometry.hpp"
 #include "creepkit/core/state.hpp"
@@ -153,12 +153,12 @@ struct EvaluationWorkspace {
 /// Evaluates `state` under `model` using the neighbour list `nl` (built for this N, interaction range ≥
 /// model.interaction_range(), and — if options.check_neighbor_list — valid for state.cell and state.s).
 /// Throws std::invalid_argument on a bad state, model or list. Writes every field of `out`.
-void evaluate_configuration(const State& state, const ContactModel& model, const NeighborList& nl,
+void evaluate_configuration(const State& state, const ContactModel& model, const VerletList& nl,
                             Evaluation& out, EvaluationWorkspace& workspace,
                             const EvaluationOptions& options = {});
 
 /// Convenience form (allocates a workspace).
-Evaluation evaluate_configuration(const State& state, const ContactModel& model, const NeighborList& nl,
+Evaluation evaluate_configuration(const State& state, const ContactModel& model, const VerletList& nl,
                                   const EvaluationOptions& options = {});
 
 /// Convenience form that builds a neighbour list (skin 0) for this one state.

@@ -167,7 +167,7 @@ struct Progress {
   double duration = 0.0;                 ///< [t_0] (creep)
   std::uint64_t steps_since_checkpoint = 0;  ///< creep steps / FIRE iterations since the last on_checkpoint
   JammingProgress jamming;               ///< jam only
-  /// The neighbour list's skin in use (≤ the protocol's skin: fitted_skin, neighbor_list.hpp) and the
+  /// The neighbour list's skin in use (≤ the protocol's skin: fitted_skin, verlet_list.hpp) and the
   /// w_min/2 it was fitted to [d_p], jam and creep.
   ListSkin skin;
   /// jam: true every progress_every iterations and at the converged one (a progress line is due); the

@@ -9,7 +9,7 @@
 // most ½ (N V_g / 0.5)^{1/3}. Where that does not exceed the contact range r_c (the circumsphere
 // diameter), no jammed cell can hold the neighbour list, whatever the pressure, and the run is refused
 // up front. Passing this check is necessary, not sufficient: a denser or sheared final cell can still
-// fall below r_c during the minimisation (the neighbour list then refuses it, neighbor_list.hpp).
+// fall below r_c during the minimisation (the neighbour list then refuses it, verlet_list.hpp).
 //
 // Units: lengths d_p, volumes d_p³. Pure functions.
 #include "creepkit/core/contact/evaluate.hpp"

@@ -12,10 +12,10 @@
 // Converged when (docs/model.md §4.4) max_i |F_i| < tol P d_p², max_i |M_i| < tol P d_p³ and
 // max_ab |σ_int − P I|_ab < tol P (tol = 1e−5). A minimum has F_i = 0, M_i = 0, σ_int = P I.
 // The neighbour list shrinks its skin where the shrinking cell needs it (SkinFit::kShrinkToFit,
-// neighbor_list.hpp); the minimisation does not depend on the skin (forces do not).
+// verlet_list.hpp); the minimisation does not depend on the skin (forces do not).
 #include "creepkit/core/contact/evaluate.hpp"
 #include "creepkit/core/dynamics/fire.hpp"
-#include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/verlet_list.hpp"
 #include "creepkit/core/state.hpp"
 
 #include <cstdint>
@@ -77,7 +77,7 @@ struct JammingReport {
   JammingResiduals residuals;     ///< at the final state
   std::int64_t fire_restarts = 0;
   std::uint64_t neighbor_builds = 0;
-  ListSkin skin;                  ///< the skin that fits the final cell (NeighborList::skin_for, ≤ JammingParams::skin)
+  ListSkin skin;                  ///< the skin that fits the final cell (VerletList::skin_for, ≤ JammingParams::skin)
   bool stopped = false;           ///< returned on a kCheckpointAndStop request (not converged)
 };
 

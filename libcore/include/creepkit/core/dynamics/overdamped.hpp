@@ -15,7 +15,7 @@
 // (default); Mode A t_0 = D_g/(Y d_p³), D_r = D_g. D_c in [Y d_p t_0] such that ġ [d_p²/t_0].
 #include "creepkit/core/contact/evaluate.hpp"
 #include "creepkit/core/dynamics/heun.hpp"
-#include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/verlet_list.hpp"
 #include "creepkit/core/state.hpp"
 
 #include <Eigen/Core>
@@ -77,12 +77,12 @@ class OverdampedSystem {
   const ContactModel& model() const { return model_; }
   const OverdampedParams& params() const { return params_; }
   void set_params(const OverdampedParams& p);
-  const NeighborList& neighbor_list() const { return nl_; }
+  const VerletList& verlet_list() const { return nl_; }
 
  private:
   ContactModel model_;
   OverdampedParams params_;
-  NeighborList nl_;
+  VerletList nl_;
   Evaluation eval_;
   EvaluationWorkspace ws_;
 };

@@ -34,7 +34,7 @@ struct PairSeparation {
   }
 };
 
-/// A binning of grains in lattice coordinates: the cell list underlying find_pairs() and NeighborList.
+/// A binning of grains in lattice coordinates: the cell list underlying find_pairs() and VerletList.
 /// Holds a copy of the wrapped coordinates; cheap to build (two passes over the grains).
 class CellGrid {
  public:

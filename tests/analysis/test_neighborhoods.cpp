@@ -1,4 +1,4 @@
-#include "creepkit/analysis/neighbor_list.hpp"
+#include "creepkit/analysis/neighborhoods.hpp"
 #include "creepkit/analysis/paired_frames.hpp"
 
 #include "analysis_test_support.hpp"
@@ -15,9 +15,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-TEST(NeighborList, FromPairsIsFullSortedAndDeduplicated) {
+TEST(Neighborhoods, FromPairsIsFullSortedAndDeduplicated) {
   const std::vector<std::array<std::int32_t, 2>> pairs = {{3, 1}, {0, 2}, {1, 3}, {2, 1}, {0, 3}};
-  const NeighborList nl = neighbor_list_from_pairs(5, pairs);
+  const Neighborhoods nl = neighborhoods_from_pairs(5, pairs);
   ASSERT_EQ(nl.size(), 5u);
   EXPECT_THAT(std::vector<std::int32_t>(nl.row(0).begin(), nl.row(0).end()), ::testing::ElementsAre(2, 3));
   EXPECT_THAT(std::vector<std::int32_t>(nl.row(1).begin(), nl.row(1).end()), ::testing::ElementsAre(2, 3));
@@ -28,17 +28,17 @@ TEST(NeighborList, FromPairsIsFullSortedAndDeduplicated) {
   EXPECT_EQ(nl.max_count(), 2);
 }
 
-TEST(NeighborList, FromPairsRejectsSelfPairsAndBadIndices) {
-  EXPECT_THROW(neighbor_list_from_pairs(3, std::vector<std::array<std::int32_t, 2>>{{1, 1}}), std::invalid_argument);
-  EXPECT_THROW(neighbor_list_from_pairs(3, std::vector<std::array<std::int32_t, 2>>{{0, 3}}), std::invalid_argument);
+TEST(Neighborhoods, FromPairsRejectsSelfPairsAndBadIndices) {
+  EXPECT_THROW(neighborhoods_from_pairs(3, std::vector<std::array<std::int32_t, 2>>{{1, 1}}), std::invalid_argument);
+  EXPECT_THROW(neighborhoods_from_pairs(3, std::vector<std::array<std::int32_t, 2>>{{0, 3}}), std::invalid_argument);
 }
 
 TEST(NeighborsWithin, MatchesBruteForceInATriclinicCell) {
   const core::Cell cell = test::triclinic_cell(5.0);
   const auto s = test::uniform_lattice_points(250, 17);
   const double rc = 1.9;
-  const NeighborList nl = neighbors_within(cell, s, rc);
-  const NeighborList ref = neighbor_list_from_pairs(s.size(), test::brute_force_pairs(cell, s, rc));
+  const Neighborhoods nl = neighbors_within(cell, s, rc);
+  const Neighborhoods ref = neighborhoods_from_pairs(s.size(), test::brute_force_pairs(cell, s, rc));
   EXPECT_EQ(nl.offset, ref.offset);
   EXPECT_EQ(nl.index, ref.index);
   EXPECT_GT(nl.pair_count(), 500u);
@@ -69,7 +69,7 @@ TEST(NeighborsFromContacts, MapsFrameIndicesToAscendingIdOrder) {
   a.contacts = std::vector<core::Contact>{c1, c2, c3};
   core::Frame b = a;
   const PairedFrames p = pair_frames(a, b);
-  const NeighborList nl = neighbors_from_contacts(a, p);
+  const Neighborhoods nl = neighbors_from_contacts(a, p);
   EXPECT_THAT(std::vector<std::int32_t>(nl.row(0).begin(), nl.row(0).end()), ::testing::ElementsAre(4));
   EXPECT_THAT(std::vector<std::int32_t>(nl.row(1).begin(), nl.row(1).end()), ::testing::ElementsAre(2));
   EXPECT_THAT(std::vector<std::int32_t>(nl.row(2).begin(), nl.row(2).end()), ::testing::ElementsAre(1));

@@ -1,4 +1,4 @@
-#include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/verlet_list.hpp"
 #include "creepkit/core/format.hpp"
 
 #include "creepkit/core/pair_search.hpp"
@@ -36,35 +36,35 @@ double fitted_skin(double requested, double interaction_range, const Cell& cell)
   return 0.5 * (half - interaction_range);
 }
 
-NeighborList::NeighborList(double interaction_range, double skin, SkinFit fit)
+VerletList::VerletList(double interaction_range, double skin, SkinFit fit)
     : r_c_(interaction_range), requested_skin_(skin), skin_(skin), fit_(fit) {
   if (!std::isfinite(interaction_range) || !(interaction_range > 0.0))
-    throw std::invalid_argument("NeighborList: interaction range = " + format_number(interaction_range) +
+    throw std::invalid_argument("VerletList: interaction range = " + format_number(interaction_range) +
                                 " must be finite and > 0 [d_p]");
   if (!std::isfinite(skin) || !(skin >= 0.0))
-    throw std::invalid_argument("NeighborList: skin = " + format_number(skin) + " must be finite and >= 0 [d_p]");
+    throw std::invalid_argument("VerletList: skin = " + format_number(skin) + " must be finite and >= 0 [d_p]");
 }
 
-ListSkin NeighborList::skin_for(const Cell& cell) const {
+ListSkin VerletList::skin_for(const Cell& cell) const {
   const double skin = fit_ == SkinFit::kShrinkToFit ? fitted_skin(requested_skin_, r_c_, cell) : requested_skin_;
   return {skin, 0.5 * cell.min_width()};
 }
 
-void NeighborList::build(const Cell& cell, std::span<const Eigen::Vector3d> s) {
+void VerletList::build(const Cell& cell, std::span<const Eigen::Vector3d> s) {
   const double half = 0.5 * cell.min_width();
   if (!(r_c_ < half))
-    throw std::invalid_argument("NeighborList: the cell's w_min/2 = " + format_number(half, 6) +
+    throw std::invalid_argument("VerletList: the cell's w_min/2 = " + format_number(half, 6) +
                                 " [d_p] is not above the contact range r_c = " + format_number(r_c_, 6) + " [d_p]: N = " +
                                 std::to_string(s.size()) + " grains are too few for this cell (use more grains)");
   skin_ = skin_for(cell).skin;
   const double r_list = list_radius();
   if (!(r_list < half))
-    throw std::invalid_argument("NeighborList: list radius r_c + skin = " + format_number(r_c_) + " + " + format_number(skin_) +
+    throw std::invalid_argument("VerletList: list radius r_c + skin = " + format_number(r_c_) + " + " + format_number(skin_) +
                                 " = " + format_number(r_list) + " [d_p] must be < w_min/2 = " + format_number(half) +
                                 " [d_p] of the current cell (cell too small or too sheared: use more grains "
                                 "or a smaller skin)");
   if (s.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-    throw std::invalid_argument("NeighborList: N = " + std::to_string(s.size()) + " grains exceeds 2^31 - 1");
+    throw std::invalid_argument("VerletList: N = " + std::to_string(s.size()) + " grains exceeds 2^31 - 1");
 
   const CellGrid grid(cell, s, r_list);
   const std::int64_t n = grid.size();
@@ -138,11 +138,11 @@ void NeighborList::build(const Cell& cell, std::span<const Eigen::Vector3d> s) {
   ++n_builds_;
 }
 
-double NeighborList::allowed_drift(const Cell& cell) const {
+double VerletList::allowed_drift(const Cell& cell) const {
   return 0.5 * (smallest_stretch(cell, cell0_) * list_radius() - r_c_);
 }
 
-double NeighborList::max_displacement(const Cell& cell, std::span<const Eigen::Vector3d> s) const {
+double VerletList::max_displacement(const Cell& cell, std::span<const Eigen::Vector3d> s) const {
   const std::int64_t n = static_cast<std::int64_t>(s.size());
   const Eigen::Matrix3d& h = cell.h();
   double max2 = 0.0;
@@ -160,7 +160,7 @@ double NeighborList::max_displacement(const Cell& cell, std::span<const Eigen::V
   return std::sqrt(max2);
 }
 
-bool NeighborList::needs_rebuild(const Cell& cell, std::span<const Eigen::Vector3d> s) const {
+bool VerletList::needs_rebuild(const Cell& cell, std::span<const Eigen::Vector3d> s) const {
   if (!built_ || static_cast<std::int64_t>(s.size()) != size()) return true;
   if (!(list_radius() < 0.5 * cell.min_width())) return true;
   const double allow = allowed_drift(cell);
@@ -168,7 +168,7 @@ bool NeighborList::needs_rebuild(const Cell& cell, std::span<const Eigen::Vector
   return !(max_displacement(cell, s) < allow);
 }
 
-bool NeighborList::update(const Cell& cell, std::span<const Eigen::Vector3d> s) {
+bool VerletList::update(const Cell& cell, std::span<const Eigen::Vector3d> s) {
   if (!needs_rebuild(cell, s)) return false;
   build(cell, s);
   return true;

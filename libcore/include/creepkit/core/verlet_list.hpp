@@ -1,5 +1,5 @@
 #pragma once
-// creepkit::core::NeighborList — Verlet list with skin on top of the lattice cell list (pair_search.hpp),
+// creepkit::core::VerletList — Verlet list with skin on top of the lattice cell list (pair_search.hpp),
 // for a triclinic, DEFORMING periodic cell (docs/model.md §1.4, §2.3; docs/neighbors-and-stress.md, HOOMD's distance check).
 //
 // Units: lengths [d_p]; s lattice coordinates (any real values, wrapped internally).
@@ -48,7 +48,7 @@ enum class SkinFit {
 /// The skin [d_p] a list of interaction range r_c [d_p] uses in `cell` when `requested` [d_p] may shrink:
 /// `requested` if r_c + requested < w_min/2, else ½ (w_min/2 − r_c) (half the room between the contact
 /// range and the minimum-image bound, leaving the other half for the cell to shrink before a rebuild).
-/// Pre: r_c < w_min/2 (else no skin fits; NeighborList::build throws).
+/// Pre: r_c < w_min/2 (else no skin fits; VerletList::build throws).
 double fitted_skin(double requested, double interaction_range, const Cell& cell);
 
 /// A list's skin in use and the minimum-image bound it was fitted to.
@@ -57,11 +57,11 @@ struct ListSkin {
   double half_width = 0.0;  ///< w_min/2 of the cell of the last build [d_p]
 };
 
-class NeighborList {
+class VerletList {
  public:
   /// interaction_range r_c > 0 and skin ≥ 0 [d_p], both finite; throws std::invalid_argument otherwise
-  /// ("NeighborList: skin = -0.1 must be >= 0 [d_p]").
-  explicit NeighborList(double interaction_range, double skin = kDefaultSkin, SkinFit fit = SkinFit::kFixed);
+  /// ("VerletList: skin = -0.1 must be >= 0 [d_p]").
+  explicit VerletList(double interaction_range, double skin = kDefaultSkin, SkinFit fit = SkinFit::kFixed);
 
   /// Builds the lists for the configuration (cell, s). Throws std::invalid_argument if some s_i is not
   /// finite, if r_c ≥ w_min/2 (the message names w_min/2, r_c and N: too few grains for the cell), and

@@ -1,6 +1,7 @@
 #pragma once
-// Neighbour list of one interval [t_a, t_b] (docs/model.md §7.1), stored as a FULL compressed-sparse-row
-// (CSR) list: every unordered pair {i, j} appears in row i and in row j. Indices refer to the
+// creepkit::analysis::Neighborhoods — the neighbourhood N_i of every grain for one interval [t_a, t_b]
+// (docs/model.md §7.1; not the dynamics' Verlet list, core::VerletList), stored as a FULL
+// compressed-sparse-row (CSR) list: every unordered pair {i, j} appears in row i and in row j. Indices refer to the
 // ascending-id order of PairedFrames. Rows are sorted ascending and free of duplicates and self-pairs, so
 // every sum over a row has a fixed order whatever order the input listed the pairs in.
 //
@@ -22,7 +23,7 @@
 
 namespace creepkit::analysis {
 
-struct NeighborList {
+struct Neighborhoods {
   std::vector<std::int64_t> offset{0};  ///< size N+1; row i is index[offset[i] .. offset[i+1])
   std::vector<std::int32_t> index;      ///< neighbour indices, ascending within each row
 
@@ -38,19 +39,19 @@ struct NeighborList {
 
 /// Full CSR list of n grains from unordered pairs {i, j} (any order, duplicates and (j,i) repeats allowed).
 /// Throws std::invalid_argument for i == j, an index outside [0, n), or n ≥ 2³¹.
-NeighborList neighbor_list_from_pairs(std::size_t n, std::span<const std::array<std::int32_t, 2>> pairs);
+Neighborhoods neighborhoods_from_pairs(std::size_t n, std::span<const std::array<std::int32_t, 2>> pairs);
 
 /// The paper's neighbours (docs/model.md §7.1): the contacts stored in frame a (t_a), mapped to the
 /// ascending-id order of `paired` (which must have been built from this frame a). A stored contact counts
 /// when its overlap volume is > 0 or unknown (NaN); volume ≤ 0 is skipped. Throws std::invalid_argument if
 /// frame a has no contact list, a contact index is out of range, or `paired` does not match the frame.
-NeighborList neighbors_from_contacts(const core::Frame& a, const PairedFrames& paired);
+Neighborhoods neighbors_from_contacts(const core::Frame& a, const PairedFrames& paired);
 
 /// All pairs with |d_ij(t_a)| < cutoff [d_p], minimum image in cell_a, from lattice coordinates s (any
 /// wrapping). Throws std::invalid_argument unless 0 < cutoff < w_min(t_a)/2 (Cell::check_cutoff).
-NeighborList neighbors_within(const core::Cell& cell_a, std::span<const Eigen::Vector3d> s, double cutoff);
+Neighborhoods neighbors_within(const core::Cell& cell_a, std::span<const Eigen::Vector3d> s, double cutoff);
 
 /// neighbors_within(paired.cell_a, paired.su_a, cutoff).
-NeighborList neighbors_within(const PairedFrames& paired, double cutoff);
+Neighborhoods neighbors_within(const PairedFrames& paired, double cutoff);
 
 }  // namespace creepkit::analysis

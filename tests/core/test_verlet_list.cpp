@@ -1,6 +1,6 @@
 // Verlet neighbour list with the deforming-cell rebuild criterion, against O(N²) brute force over
 // explicit lattice images, before and after deformation and rebuilds (docs/model.md §1.4, §2.3).
-#include "creepkit/core/neighbor_list.hpp"
+#include "creepkit/core/verlet_list.hpp"
 #include "support/random_rotation.hpp"
 #include "support/random_draws.hpp"
 
@@ -17,7 +17,7 @@
 #include <vector>
 
 using creepkit::core::Cell;
-using creepkit::core::NeighborList;
+using creepkit::core::VerletList;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 using ::testing::HasSubstr;
@@ -46,14 +46,14 @@ PairSet brute_pairs(const Cell& cell, const std::vector<Vector3d>& s, double r) 
   return out;
 }
 
-PairSet half_pairs(const NeighborList& nl) {
+PairSet half_pairs(const VerletList& nl) {
   PairSet out;
   for (std::int64_t p = 0; p < nl.n_pairs(); ++p) out.insert({nl.half_i()[static_cast<std::size_t>(p)], nl.half_j()[static_cast<std::size_t>(p)]});
   return out;
 }
 
 // Internal consistency of full list, half list and the full→half map.
-void expect_consistent(const NeighborList& nl) {
+void expect_consistent(const VerletList& nl) {
   const std::int64_t n = nl.size();
   std::int64_t prev_i = -1, prev_j = -1;
   for (std::int64_t p = 0; p < nl.n_pairs(); ++p) {
@@ -102,12 +102,12 @@ Matrix3d tilted_h(std::mt19937_64& rng, double L, double tilt) {
 
 }  // namespace
 
-TEST(NeighborListBuild, ContainsExactlyPairsWithinListRadiusInTiltedCell) {
+TEST(VerletListBuild, ContainsExactlyPairsWithinListRadiusInTiltedCell) {
   std::mt19937_64 rng(314159);
   for (int trial = 0; trial < 2; ++trial) {
     const Cell cell = Cell::from_h(tilted_h(rng, 9.0, 0.5));
     const auto s = random_coords(rng, 250);
-    NeighborList nl(1.2, 0.3);
+    VerletList nl(1.2, 0.3);
     nl.build(cell, s);
     EXPECT_EQ(half_pairs(nl), brute_pairs(cell, s, 1.5));
     expect_consistent(nl);
@@ -115,9 +115,9 @@ TEST(NeighborListBuild, ContainsExactlyPairsWithinListRadiusInTiltedCell) {
   }
 }
 
-TEST(NeighborListRebuild, CriterionIsHalfSkinForACellAtRest) {
+TEST(VerletListRebuild, CriterionIsHalfSkinForACellAtRest) {
   const Cell cell = Cell::from_lammps(10.0, 10.0, 10.0, 0.0, 0.0, 0.0);
-  NeighborList nl(1.0, 0.4);
+  VerletList nl(1.0, 0.4);
   std::vector<Vector3d> s = {Vector3d(0.1, 0.5, 0.5), Vector3d(0.25, 0.5, 0.5)};
   nl.build(cell, s);
   EXPECT_NEAR(nl.allowed_drift(cell), 0.2, 1e-15);
@@ -127,9 +127,9 @@ TEST(NeighborListRebuild, CriterionIsHalfSkinForACellAtRest) {
   EXPECT_TRUE(nl.needs_rebuild(cell, s));
 }
 
-TEST(NeighborListRebuild, AllowedDriftShrinksWithSmallestStretch) {
+TEST(VerletListRebuild, AllowedDriftShrinksWithSmallestStretch) {
   const Cell cell = Cell::from_lammps(10.0, 10.0, 10.0, 0.0, 0.0, 0.0);
-  NeighborList nl(1.0, 0.4);
+  VerletList nl(1.0, 0.4);
   // Two grains at separation 1.41 along x: outside the list radius 1.4.
   std::vector<Vector3d> s = {Vector3d(0.2, 0.5, 0.5), Vector3d(0.341, 0.5, 0.5)};
   nl.build(cell, s);
@@ -154,12 +154,12 @@ TEST(NeighborListRebuild, AllowedDriftShrinksWithSmallestStretch) {
   EXPECT_TRUE(nl.needs_rebuild(crushed, s));
 }
 
-TEST(NeighborListRebuild, ListStaysCompleteUnderShearCompressionAndNoise) {
+TEST(VerletListRebuild, ListStaysCompleteUnderShearCompressionAndNoise) {
   std::mt19937_64 rng(2718);
   Matrix3d h = tilted_h(rng, 9.0, 0.3);
   std::vector<Vector3d> s = random_coords(rng, 200);
   const double r_c = 1.2;
-  NeighborList nl(r_c, 0.3);
+  VerletList nl(r_c, 0.3);
   nl.build(Cell::from_h(h), s);
   std::normal_distribution<double> g(0.0, 1.0);
   // Velocity gradient: strong shear plus compression along one axis, a little rotation.
@@ -188,10 +188,10 @@ TEST(NeighborListRebuild, ListStaysCompleteUnderShearCompressionAndNoise) {
   EXPECT_LT(nl.n_builds(), 100u);
 }
 
-TEST(NeighborListBuild, RefusesListRadiusAtHalfMinWidthAfterCellShrinks) {
+TEST(VerletListBuild, RefusesListRadiusAtHalfMinWidthAfterCellShrinks) {
   const Cell big = Cell::from_lammps(6.0, 6.0, 6.0, 0.0, 0.0, 0.0);
   const std::vector<Vector3d> s = {Vector3d(0.1, 0.1, 0.1), Vector3d(0.5, 0.5, 0.5)};
-  NeighborList nl(2.3, 0.3);
+  VerletList nl(2.3, 0.3);
   nl.build(big, s);  // 2.6 < 3
   const Cell sheared = Cell::from_lammps(6.0, 6.0, 6.0, 4.0, 0.0, 0.0);  // w_x = 216/|a2 x a3| = 4.99
   EXPECT_TRUE(nl.needs_rebuild(sheared, s));
@@ -202,18 +202,18 @@ TEST(NeighborListBuild, RefusesListRadiusAtHalfMinWidthAfterCellShrinks) {
     EXPECT_THAT(e.what(), HasSubstr("list radius"));
     EXPECT_THAT(e.what(), HasSubstr("w_min/2"));
   }
-  EXPECT_THROW(NeighborList(1.0, -0.1), std::invalid_argument);
-  EXPECT_THROW(NeighborList(0.0, 0.1), std::invalid_argument);
+  EXPECT_THROW(VerletList(1.0, -0.1), std::invalid_argument);
+  EXPECT_THROW(VerletList(0.0, 0.1), std::invalid_argument);
   try {
-    NeighborList bad(1.0, -0.1);
+    VerletList bad(1.0, -0.1);
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("skin"));
   }
 }
 
-TEST(NeighborListBuild, NoGrainsAndOneGrainGiveEmptyLists) {
+TEST(VerletListBuild, NoGrainsAndOneGrainGiveEmptyLists) {
   const Cell cell = Cell::from_lammps(6.0, 6.0, 6.0, 0.0, 0.0, 0.0);
-  NeighborList nl(1.0, 0.3);
+  VerletList nl(1.0, 0.3);
   nl.build(cell, std::vector<Vector3d>{});
   EXPECT_EQ(nl.size(), 0);
   EXPECT_EQ(nl.n_pairs(), 0);
@@ -225,12 +225,12 @@ TEST(NeighborListBuild, NoGrainsAndOneGrainGiveEmptyLists) {
   EXPECT_TRUE(nl.needs_rebuild(cell, std::vector<Vector3d>(2, Vector3d::Zero())));
 }
 
-TEST(NeighborListBuild, ListsIndependentOfThreadCount) {
+TEST(VerletListBuild, ListsIndependentOfThreadCount) {
   std::mt19937_64 rng(11);
   const Cell cell = Cell::from_h(tilted_h(rng, 14.0, 0.4));
   const auto s = random_coords(rng, 3000);
   const int saved = omp_get_max_threads();
-  NeighborList a(1.2, 0.3), b(1.2, 0.3);
+  VerletList a(1.2, 0.3), b(1.2, 0.3);
   omp_set_num_threads(1);
   a.build(cell, s);
   omp_set_num_threads(4);

@@ -1,4 +1,4 @@
-#include "creepkit/analysis/neighbor_list.hpp"
+#include "creepkit/analysis/neighborhoods.hpp"
 
 #include "pair_candidates.hpp"
 
@@ -10,24 +10,24 @@
 
 namespace creepkit::analysis {
 
-std::int64_t NeighborList::max_count() const {
+std::int64_t Neighborhoods::max_count() const {
   std::int64_t m = 0;
   for (std::size_t i = 0; i < size(); ++i) m = std::max(m, count(i));
   return m;
 }
 
-NeighborList neighbor_list_from_pairs(std::size_t n, std::span<const std::array<std::int32_t, 2>> pairs) {
+Neighborhoods neighborhoods_from_pairs(std::size_t n, std::span<const std::array<std::int32_t, 2>> pairs) {
   if (n >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
-    throw std::invalid_argument("neighbor_list_from_pairs: n = " + std::to_string(n) + " grains must be < 2^31");
-  NeighborList nl;
+    throw std::invalid_argument("neighborhoods_from_pairs: n = " + std::to_string(n) + " grains must be < 2^31");
+  Neighborhoods nl;
   nl.offset.assign(n + 1, 0);
   for (const auto& p : pairs) {
     for (const std::int32_t k : p)
       if (k < 0 || static_cast<std::size_t>(k) >= n)
-        throw std::invalid_argument("neighbor_list_from_pairs: index " + std::to_string(k) + " outside [0, " +
+        throw std::invalid_argument("neighborhoods_from_pairs: index " + std::to_string(k) + " outside [0, " +
                                     std::to_string(n) + ")");
     if (p[0] == p[1])
-      throw std::invalid_argument("neighbor_list_from_pairs: self-pair (" + std::to_string(p[0]) + ", " +
+      throw std::invalid_argument("neighborhoods_from_pairs: self-pair (" + std::to_string(p[0]) + ", " +
                                   std::to_string(p[1]) + ")");
     ++nl.offset[static_cast<std::size_t>(p[0]) + 1];
     ++nl.offset[static_cast<std::size_t>(p[1]) + 1];
@@ -57,7 +57,7 @@ NeighborList neighbor_list_from_pairs(std::size_t n, std::span<const std::array<
   return nl;
 }
 
-NeighborList neighbors_from_contacts(const core::Frame& a, const PairedFrames& paired) {
+Neighborhoods neighbors_from_contacts(const core::Frame& a, const PairedFrames& paired) {
   if (!a.contacts)
     throw std::invalid_argument("neighbors_from_contacts: frame at step " + std::to_string(a.step) +
                                 " has no contact list (use neighbours within a cutoff instead)");
@@ -77,18 +77,18 @@ NeighborList neighbors_from_contacts(const core::Frame& a, const PairedFrames& p
     if (!std::isnan(c.volume) && !(c.volume > 0.0)) continue;  // not an overlap
     pairs.push_back({rank[static_cast<std::size_t>(c.i)], rank[static_cast<std::size_t>(c.j)]});
   }
-  return neighbor_list_from_pairs(n, pairs);
+  return neighborhoods_from_pairs(n, pairs);
 }
 
-NeighborList neighbors_within(const core::Cell& cell_a, std::span<const Eigen::Vector3d> s, double cutoff) {
+Neighborhoods neighbors_within(const core::Cell& cell_a, std::span<const Eigen::Vector3d> s, double cutoff) {
   cell_a.check_cutoff(cutoff, "neighbors_within: cutoff");
   const std::vector<detail::PairHit> hits = detail::pairs_within(cell_a, s, cutoff);
   std::vector<std::array<std::int32_t, 2>> pairs(hits.size());
   for (std::size_t k = 0; k < hits.size(); ++k) pairs[k] = {hits[k].i, hits[k].j};
-  return neighbor_list_from_pairs(s.size(), pairs);
+  return neighborhoods_from_pairs(s.size(), pairs);
 }
 
-NeighborList neighbors_within(const PairedFrames& paired, double cutoff) {
+Neighborhoods neighbors_within(const PairedFrames& paired, double cutoff) {
   return neighbors_within(paired.cell_a, paired.su_a, cutoff);
 }
 
