@@ -106,7 +106,9 @@ AnalyzeSummary run_analyze(const AnalyzeOptions& o) {
     throw std::runtime_error(o.input.string() + ": the trajectory stores no contacts; use --neighbors cutoff --cutoff R");
 
   analysis::TrajectoryAnalysis job(pairs, options);
-  io::AnalysisResultWriter out(o.output, summary.n_grains, o.tensors);
+  io::AnalysisResultWriter out(o.output, summary.n_grains, o.tensors,
+                               std::string(io::kSNotComputedNote) +
+                                   " (--pairs consecutive over equally spaced frames, e.g. --frames uniform)");
   Progress progress(!o.quiet, summary.n_pairs);
   const auto sink = [&out](const analysis::PairRow&, const analysis::AffineFitResult& fit) { out.append_grains(fit); };
   for (std::int64_t k = 0; k < summary.n_frames; ++k) {

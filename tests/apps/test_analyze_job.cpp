@@ -167,6 +167,10 @@ TEST(AnalyzeJob, ReferencePairsGiveTheAccumulatedMap) {
   const double expect = core::strain_invariants(core::green_lagrange(x.F[2])).gamma;
   for (int i = 0; i < 343; ++i) EXPECT_NEAR(gamma.data[343 + i], expect, 1e-12);
   EXPECT_FALSE(io::has_object(o.output, "/stats/S"));  // reference pairs: S(t) is not meaningful
+  // The library says why; creepkit-analyze adds which of its options give such pairs.
+  EXPECT_EQ(io::read_string_attribute(o.output, "/stats", "S_note"),
+            "S(t) not computed: it is only meaningful on uniformly spaced consecutive pairs "
+            "(--pairs consecutive over equally spaced frames, e.g. --frames uniform)");
   // An exactly affine field: the γ_i agree to round-off, so C_γ(r) is undefined (NaN, one warning per
   // pair), whichever way the compiler rounds (before, GCC's rounding left a variance of round-off and C was
   // noise, and Clang's left none and the analysis failed).

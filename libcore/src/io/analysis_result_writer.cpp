@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace creepkit::io {
@@ -89,8 +90,9 @@ void write_pdf_csv(const std::filesystem::path& dir, const TrajectoryAnalysisRes
 
 }  // namespace
 
-AnalysisResultWriter::AnalysisResultWriter(const std::filesystem::path& target, std::int64_t n_grains, bool tensors)
-    : out_(target), n_(n_grains), tensors_(tensors) {
+AnalysisResultWriter::AnalysisResultWriter(const std::filesystem::path& target, std::int64_t n_grains, bool tensors,
+                                           std::string s_note)
+    : out_(target), n_(n_grains), tensors_(tensors), s_note_(std::move(s_note)) {
   D2_ = out_.create_rows("/grains/D2", ResultType::kFloat64, {n_}, "d_p^2");
   D_ = out_.create_rows("/grains/D", ResultType::kFloat64, {n_}, "d_p");
   n_nb_ = out_.create_rows("/grains/n_neighbors", ResultType::kInt64, {n_});
@@ -177,9 +179,7 @@ void AnalysisResultWriter::write_pdfs(const TrajectoryAnalysisResult& res) {
 
 void AnalysisResultWriter::write_s(const TrajectoryAnalysisResult& res) {
   if (!res.uniform_consecutive) {
-    out_.set_attribute("/stats", "S_note",
-                       "S(t) not computed: it is only meaningful on uniformly spaced consecutive pairs "
-                       "(--pairs consecutive over equally spaced frames, e.g. --frames uniform)");
+    out_.set_attribute("/stats", "S_note", s_note_);
   } else if (!res.S.empty()) {
     out_.write_vector("/stats/S", res.S, "d_p^2");
     out_.set_attribute("/stats/S", "note", "S(t_b) = sum of mean D2 over the consecutive uniformly spaced "

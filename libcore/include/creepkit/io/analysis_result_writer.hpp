@@ -20,14 +20,22 @@
 #include <filesystem>
 #include <optional>
 #include <span>
+#include <string>
 
 namespace creepkit::io {
+
+/// Why a result has no S(t), in the analysis's own terms: the default /stats attribute S_note. A program
+/// passes this with how its users ask for such pairs appended (creepkit-analyze names its options).
+inline constexpr const char* kSNotComputedNote =
+    "S(t) not computed: it is only meaningful on uniformly spaced consecutive pairs";
 
 class AnalysisResultWriter {
  public:
   /// Creates the temporary file and the per-grain row datasets for n_grains grains (/grains/F and
-  /// /grains/strain too when `tensors`). Throws std::runtime_error naming the path on failure.
-  AnalysisResultWriter(const std::filesystem::path& target, std::int64_t n_grains, bool tensors);
+  /// /grains/strain too when `tensors`). `s_note` is the /stats attribute S_note of a result without
+  /// S(t). Throws std::runtime_error naming the path on failure.
+  AnalysisResultWriter(const std::filesystem::path& target, std::int64_t n_grains, bool tensors,
+                       std::string s_note = kSNotComputedNote);
 
   /// Appends one pair's per-grain results (a TrajectoryAnalysis::GrainSink). Throws std::invalid_argument
   /// if the fit has another number of grains, or lacks the tensors the file was created with.
@@ -48,6 +56,7 @@ class AnalysisResultWriter {
   ResultFile out_;
   std::int64_t n_ = 0;
   bool tensors_ = false;
+  std::string s_note_;
   std::size_t D2_ = 0, D_ = 0, n_nb_ = 0, gamma_ = 0, eps_xx_ = 0, valid_ = 0, F_ = 0, strain_ = 0;
 };
 
