@@ -12,7 +12,6 @@ endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)     # no CMake config in Debian 12
-find_library(FFTW3_OMP_LIB NAMES fftw3_omp HINTS ${FFTW3_LIBRARY_DIRS} REQUIRED)
 
 find_package(Boost 1.74 REQUIRED CONFIG COMPONENTS program_options)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

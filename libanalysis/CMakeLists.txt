@@ -6,4 +6,4 @@ target_include_directories(creepkit_analysis PUBLIC $<BUILD_INTERFACE:${CMAKE_CU
 # Only the value types of libcore (creepkit::types): a header of the dynamics, the contacts or io is not on
 # this target's include path, so including one fails to compile.
 target_link_libraries(creepkit_analysis PUBLIC creepkit_types
-                      PRIVATE creepkit_warnings OpenMP::OpenMP_CXX ${FFTW3_OMP_LIB} PkgConfig::FFTW3)
+                      PRIVATE creepkit_warnings OpenMP::OpenMP_CXX PkgConfig::FFTW3)

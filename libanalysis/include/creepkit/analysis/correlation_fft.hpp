@@ -19,7 +19,8 @@
 // Every slab and row is transformed by the same plan whatever thread runs it, and all binning sums run in
 // fixed per-slab accumulators added in slab order, so the result is bitwise identical for any thread
 // count (FFTW's own threaded plans, fftw3_omp, choose their decomposition from the thread count and are
-// therefore not used). Memory: 2 · M²·2(M/2+1) doubles (24 MB at M = 144, 194 MB at M = 288).
+// therefore neither used nor linked). Memory: 2 · M²·2(M/2+1) doubles (24 MB at M = 144, 194 MB at
+// M = 288).
 //
 // Thread safety: construction (FFTW planning) is serialised by an internal mutex, as FFTW's planner is not
 // thread-safe; one CorrelationFft object must not run compute() from two threads at once.
