@@ -4,6 +4,7 @@
 
 #include "creepkit/version.hpp"
 #include "h5_detail.hpp"
+#include "h5_group_links.hpp"
 #include "h5_json.hpp"
 #include "trajectory_layout.hpp"
 
@@ -191,12 +192,7 @@ struct H5mdWriter::Impl {
     layout.observables.clear();
     if (exists(f(), kObservables)) {
       H5Id g = open_group(f(), kObservables, file);
-      hsize_t n = 0;
-      H5Gget_num_objs(g.get(), &n);
-      for (hsize_t k = 0; k < n; ++k) {
-        const ssize_t len = H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
-        std::string name(static_cast<std::size_t>(len), '\0');
-        H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1, H5P_DEFAULT);
+      for (const std::string& name : group_link_names(g.get(), file + ": " + kObservables)) {
         H5Id v = ds(std::string(kObservables) + "/" + name + "/value");
         ObservableSpec spec{name, has_attr(v.get(), "creepkit_unit") ? read_attr_string(v.get(), "creepkit_unit") : "",
                             dims(v.get()).size() == 3};
@@ -212,12 +208,7 @@ struct H5mdWriter::Impl {
     }
     if (exists(f(), kSeries)) {
       H5Id g = open_group(f(), kSeries, file);
-      hsize_t n = 0;
-      H5Gget_num_objs(g.get(), &n);
-      for (hsize_t k = 0; k < n; ++k) {
-        const ssize_t len = H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
-        std::string name(static_cast<std::size_t>(len), '\0');
-        H5Lget_name_by_idx(g.get(), ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size() + 1, H5P_DEFAULT);
+      for (const std::string& name : group_link_names(g.get(), file + ": " + kSeries)) {
         const std::string base = std::string(kSeries) + "/" + name;
         Series s;
         s.step = ds(base + "/step");
