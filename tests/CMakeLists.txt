@@ -142,7 +142,8 @@ set_tests_properties(python_dc_map PROPERTIES LABELS python TIMEOUT 300
 
 # --- source size limits: no file over 600 lines, no function over 120 (scripts/check-sizes.py) ---
 # The directories held to the limits; the list grows as the other sources meet them.
-set(CREEPKIT_SIZE_CHECKED_PATHS ${PROJECT_SOURCE_DIR}/libcore/src ${PROJECT_SOURCE_DIR}/libcore/types/src)
+set(CREEPKIT_SIZE_CHECKED_PATHS ${PROJECT_SOURCE_DIR}/libcore/src ${PROJECT_SOURCE_DIR}/libcore/types/src
+    ${PROJECT_SOURCE_DIR}/libanalysis/src ${PROJECT_SOURCE_DIR}/apps)
 add_test(NAME source_sizes COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-sizes.py ${CREEPKIT_SIZE_CHECKED_PATHS})
 set_tests_properties(source_sizes PROPERTIES LABELS fast)
 
