@@ -20,7 +20,11 @@ TEST(Excerpt, ControlAndNonAsciiBytesAreEscaped) {
 TEST(Excerpt, LongTextIsCutAfterMaxCharsInputBytes) {
   const std::string line(500, 'x');
   const std::string e = ck::core::excerpt(line);
-  EXPECT_EQ(e, std::string(ck::core::kExcerptChars, 'x') + "...");
+  // Built in place: GCC 12 at -O1 and above falsely reports -Warray-bounds in the move of the temporary
+  // std::string that operator+(std::string&&, const char*) returns (a known GCC 12 false positive).
+  std::string expected(ck::core::kExcerptChars, 'x');
+  expected += "...";
+  EXPECT_EQ(e, expected);
   EXPECT_EQ(ck::core::excerpt("abcdef", 3), "abc...");
   EXPECT_EQ(ck::core::excerpt("abc", 3), "abc");
   const std::string binary(300, '\x02');
