@@ -10,7 +10,6 @@ endif()
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)     # no CMake config in Debian 12
-find_library(FFTW3_OMP_LIB NAMES fftw3_omp HINTS ${FFTW3_LIBRARY_DIRS} REQUIRED)
 
 # Random123 (core's random streams, never in a public header) is header-only without a CMake config:
 # check that it is there.
