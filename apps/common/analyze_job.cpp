@@ -94,14 +94,14 @@ AnalyzeSummary run_analyze(const AnalyzeOptions& o) {
   summary.n_grains = reader->n_grains();
   const std::vector<double> times = reader->times();
   const std::vector<std::uint8_t> kinds = reader->kinds();
-  std::vector<FramePair> pairs;
+  std::vector<analysis::FramePair> pairs;
   try {
-    pairs = plan_pairs(o.plan, times, kinds);
+    pairs = analysis::plan_pairs(o.plan, times, kinds);
   } catch (const std::invalid_argument& e) {  // name the file whose frames the request does not match
     throw std::invalid_argument(o.input.string() + ": " + e.what());
   }
   summary.n_pairs = static_cast<std::int64_t>(pairs.size());
-  options.uniform_consecutive = !o.plan.t_a && o.plan.pairs == "consecutive" && uniformly_spaced(pairs, times);
+  options.uniform_consecutive = !o.plan.t_a && o.plan.pairs == "consecutive" && analysis::uniformly_spaced(pairs, times);
   if (o.neighbors == "contacts" && !reader->has_contacts())
     throw std::runtime_error(o.input.string() + ": the trajectory stores no contacts; use --neighbors cutoff --cutoff R");
 

@@ -1,10 +1,9 @@
 #pragma once
 // The creepkit-analyze job: stored trajectory → every per-interval quantity of docs/model.md §6–§7,
 // written to one HDF5 result file (layout: docs/file-format.md, "Analysis output") and optional CSV
-// tables. The command-line request is checked and turned into frame pairs (pair_plan.hpp); the reader
+// tables. The command-line request is checked and turned into frame pairs (analysis/pair_plan.hpp); the reader
 // streams the frames into analysis::TrajectoryAnalysis, whose rows io::AnalysisResultWriter stores.
-#include "pair_plan.hpp"
-
+#include "creepkit/analysis/pair_plan.hpp"
 #include "creepkit/io/trajectory_reader.hpp"
 
 #include <filesystem>
@@ -22,7 +21,7 @@ struct AnalyzeOptions {
   io::ReaderOptions reader;
   std::string neighbors = "contacts";  ///< contacts | cutoff
   double cutoff = 0.0;                 ///< [d_p], for neighbors = cutoff
-  PairPlanRequest plan;
+  analysis::PairPlanRequest plan;
   std::string correlation = "fft";     ///< fft | direct | none
   double grid_spacing = 0.125;         ///< FFT grid spacing bound [d_p]
   double bin_width = 0.25;             ///< C(r) bin width [d_p]

@@ -1,12 +1,12 @@
-// Frame-pair planning of creepkit-analyze.
-#include "pair_plan.hpp"
+// Frame-pair planning of a trajectory analysis (creepkit-analyze, the Python analyze()).
+#include "creepkit/analysis/pair_plan.hpp"
 
 #include "creepkit/core/frame.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-using namespace creepkit::app;
+using namespace creepkit::analysis;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 

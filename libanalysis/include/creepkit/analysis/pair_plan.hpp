@@ -1,12 +1,14 @@
 #pragma once
-// Which frame pairs [t_a, t_b] creepkit-analyze analyses (docs/analysis-output.md):
+// Which frame pairs [t_a, t_b] a trajectory analysis takes (creepkit-analyze and the Python module's
+// analyze(); docs/analysis-output.md):
 //   * frames are first filtered by kind (all | log | uniform | requested: core::FrameKind bits);
 //   * --t-a T with --t-b T1,T2,…: frame a is the frame at time T, each frame b the frame at T_k
 //     (a time matches the nearest frame within 1e-9 relative — else an error naming the time);
 //   * otherwise --pairs consecutive: (f_0,f_1), (f_1,f_2), … over the filtered frames; or
 //     --pairs reference: (K, f) for every filtered frame f after frame K (K = --reference, a frame index
 //     of the file).
-// Pairs come sorted by frame b, and always t_b > t_a (equal times are an error).
+// Pairs come sorted by frame b, and always t_b > t_a (equal times are an error). Messages name a request
+// field by its creepkit-analyze flag (--frames, --pairs, --reference, --t-a, --t-b).
 #include "creepkit/analysis/frame_pair.hpp"
 
 #include <cstdint>
@@ -14,9 +16,7 @@
 #include <string>
 #include <vector>
 
-namespace creepkit::app {
-
-using analysis::FramePair;
+namespace creepkit::analysis {
 
 struct PairPlanRequest {
   std::string frames = "all";        ///< all | log | uniform | requested
@@ -39,4 +39,4 @@ std::vector<FramePair> plan_pairs(const PairPlanRequest& request, const std::vec
 /// spread of t_b − t_a below 1e-6): the condition under which S(t) is meaningful (docs/model.md §7.6).
 bool uniformly_spaced(const std::vector<FramePair>& pairs, const std::vector<double>& times);
 
-}  // namespace creepkit::app
+}  // namespace creepkit::analysis

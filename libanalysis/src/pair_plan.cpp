@@ -1,4 +1,5 @@
-#include "pair_plan.hpp"
+#include "creepkit/analysis/pair_plan.hpp"
+
 #include "creepkit/core/format.hpp"
 
 #include "creepkit/core/frame.hpp"
@@ -8,10 +9,10 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace creepkit::app {
+namespace creepkit::analysis {
 namespace {
 
-std::string num(double x) { return core::format_number(x, 12); }
+std::string num12(double x) { return core::format_number(x, 12); }
 
 std::vector<std::int64_t> filter_frames(const std::string& which, const std::vector<std::uint8_t>& kinds) {
   std::uint8_t mask = 0;
@@ -44,8 +45,8 @@ std::int64_t frame_at_time(const std::vector<double>& times, double t) {
     if (std::abs(times[k] - t) < std::abs(times[best] - t)) best = k;
   const double tol = std::max(1e-9 * std::abs(t), 1e-12);
   if (!(std::abs(times[best] - t) <= tol))
-    throw std::invalid_argument("no frame at time " + num(t) + " (nearest: frame " + std::to_string(best) +
-                                " at t = " + num(times[best]) + ")");
+    throw std::invalid_argument("no frame at time " + num12(t) + " (nearest: frame " + std::to_string(best) +
+                                " at t = " + num12(times[best]) + ")");
   return static_cast<std::int64_t>(best);
 }
 
@@ -59,7 +60,7 @@ std::vector<FramePair> plan_pairs(const PairPlanRequest& rq, const std::vector<d
     for (double tb : rq.t_b) {
       const std::int64_t b = frame_at_time(times, tb);
       if (!(times[b] > times[a]))
-        throw std::invalid_argument("--t-b " + num(tb) + " must be later than --t-a " + num(*rq.t_a));
+        throw std::invalid_argument("--t-b " + num12(tb) + " must be later than --t-a " + num12(*rq.t_a));
       pairs.push_back({a, b});
     }
   } else {
@@ -80,7 +81,7 @@ std::vector<FramePair> plan_pairs(const PairPlanRequest& rq, const std::vector<d
     for (const auto& p : pairs)
       if (!(times[p.b] > times[p.a]))
         throw std::invalid_argument("frames " + std::to_string(p.a) + " and " + std::to_string(p.b) +
-                                    " have times " + num(times[p.a]) + " and " + num(times[p.b]) +
+                                    " have times " + num12(times[p.a]) + " and " + num12(times[p.b]) +
                                     ": t_b must be later than t_a");
   }
   if (pairs.empty()) throw std::invalid_argument("no frame pairs selected (the trajectory needs at least two frames)");
@@ -100,4 +101,4 @@ bool uniformly_spaced(const std::vector<FramePair>& pairs, const std::vector<dou
   return hi - lo <= 1e-6 * hi;
 }
 
-}  // namespace creepkit::app
+}  // namespace creepkit::analysis
