@@ -3,6 +3,7 @@
 #include "reader_factories.hpp"
 
 #include "creepkit/core/excerpt.hpp"
+#include "creepkit/core/foreign_box.hpp"
 #include "creepkit/core/unwrap.hpp"
 
 #include <algorithm>
@@ -338,21 +339,16 @@ void LammpsDumpReader::index() {
 
 core::Cell LammpsDumpReader::cell_from_box_bounds(const double (&b)[3][3], std::int64_t box_line,
                                                   Eigen::Vector3d& origin) const {
-  const double xy = b[0][2], xz = b[1][2], yz = b[2][2];
-  const double xlo = b[0][0] - std::min({0.0, xy, xz, xy + xz});
-  const double xhi = b[0][1] - std::max({0.0, xy, xz, xy + xz});
-  const double ylo = b[1][0] - std::min(0.0, yz);
-  const double yhi = b[1][1] - std::max(0.0, yz);
-  const double zlo = b[2][0], zhi = b[2][1];
-  const double ls = opt_.length_scale;
-  core::Cell cell;
+  Eigen::Matrix<double, 3, 2> bounds;
+  bounds << b[0][0], b[0][1], b[1][0], b[1][1], b[2][0], b[2][1];
   try {
-    cell = core::Cell::from_lammps(ls * (xhi - xlo), ls * (yhi - ylo), ls * (zhi - zlo), ls * xy, ls * xz, ls * yz);
+    const core::LammpsBox box =
+        core::lammps_box_from_bounds(bounds, Eigen::Vector3d(b[0][2], b[1][2], b[2][2]), opt_.length_scale);
+    origin = box.origin;
+    return box.cell;
   } catch (const std::invalid_argument& e) {
     fail(box_line, std::string("BOX BOUNDS: ") + e.what());
   }
-  origin = Eigen::Vector3d(xlo, ylo, zlo);
-  return cell;
 }
 
 std::streamoff LammpsDumpReader::skip_atom_lines(std::int64_t natoms, std::int64_t step, std::int64_t& lineno) {
