@@ -17,6 +17,7 @@ option(CREEPKIT_BUILD_TESTS "Build the GoogleTest suites" ${_top})
 option(CREEPKIT_BUILD_APPS "Build the command-line apps" ${_top})
 option(CREEPKIT_BUILD_BENCHMARKS "Build the Google Benchmark programs (never run by ctest)" ${_top})
 option(CREEPKIT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(CREEPKIT_BUILD_PYTHON "Build the Python module creepkit (pybind11; skipped with a message if missing)" ON)
 option(CREEPKIT_FUZZ "Build the libFuzzer targets of tests/fuzz (Clang; everything instrumented with ASan + UBSan)" OFF)
 
 include(cmake/Dependencies.cmake)
@@ -27,6 +28,9 @@ add_subdirectory(libcore)
 add_subdirectory(libanalysis)
 if(CREEPKIT_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+if(CREEPKIT_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 # The sanitizer options of tests that read untrusted files: libhdf5 allocates sizes it reads from a file
 # before it checks them; glibc refuses an impossible size and HDF5 reports an error, so ASan must return

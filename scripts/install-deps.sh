@@ -11,6 +11,8 @@ libgtest-dev libgmock-dev googletest libbenchmark-dev
 clang libclang-rt-14-dev libomp-dev"  # the sanitizer build of `make test` (Clang, its ASan/UBSan runtimes, OpenMP)
 # Tools and Python cross-checks (Debian's /usr/bin/python3, never pyenv's)
 PKGS="$PKGS hdf5-tools python3 python3-numpy python3-h5py python3-mdanalysis python3-matplotlib"
+# The Python module creepkit (python/): pybind11 headers and CMake config, pytest for its tests
+PKGS="$PKGS pybind11-dev python3-pybind11 python3-dev python3-pytest"
 
 missing=""
 for p in $PKGS; do
