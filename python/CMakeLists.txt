@@ -35,11 +35,13 @@ foreach(_f IN LISTS _py)
 endforeach()
 set(CREEPKIT_PYTHON_DIR ${CMAKE_CURRENT_BINARY_DIR} PARENT_SCOPE)
 
-# Debian's python3 reads <prefix>/lib/python3/dist-packages for /usr; elsewhere the version's site-packages.
+# Where the interpreter looks under a prefix: Debian's python3 reads <prefix>/lib/python3.X/dist-packages for
+# /usr/local (and /usr; a venv made with --system-site-packages sees both), other builds site-packages.
+set(_pyver "python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}")
 if(Python3_SITEARCH MATCHES "dist-packages$")
-  set(_site "lib/python3/dist-packages")
+  set(_site "lib/${_pyver}/dist-packages")
 else()
-  set(_site "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages")
+  set(_site "lib/${_pyver}/site-packages")
 endif()
 set(CREEPKIT_PYTHON_INSTALL_DIR "${_site}" CACHE STRING "Where `cmake --install` puts the creepkit package, relative to the prefix")
 install(TARGETS creepkit_python LIBRARY DESTINATION ${CREEPKIT_PYTHON_INSTALL_DIR}/creepkit)

@@ -140,9 +140,34 @@ add_test(NAME python_dc_map COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_S
 set_tests_properties(python_dc_map PROPERTIES LABELS python TIMEOUT 300
                      ENVIRONMENT "MPLBACKEND=Agg;HDF5_USE_FILE_LOCKING=FALSE")
 
+# --- the Python module creepkit (python/, docs/python.md): pytest suites, numbers against creepkit-analyze ---
+if(TARGET creepkit_python AND TARGET creepkit-analyze AND TARGET creepkit-creep)
+  set(_work ${CMAKE_CURRENT_BINARY_DIR}/python_module)
+  set(_env "PYTHONPATH=${CREEPKIT_PYTHON_DIR}" "CREEPKIT_BIN_DIR=${CMAKE_BINARY_DIR}/bin"
+           "CREEPKIT_TEST_DATA=${CMAKE_CURRENT_SOURCE_DIR}/data" "CREEPKIT_MODULE_WORK=${_work}"
+           "HDF5_USE_FILE_LOCKING=FALSE" "MPLBACKEND=Agg")
+  # The creepkit trajectory the suites share: 64 octahedra creeping for 20 t_0 (14 frames, contacts), < 1 s.
+  add_test(NAME python_module_trajectory
+           COMMAND $<TARGET_FILE:creepkit-creep> ${CMAKE_CURRENT_SOURCE_DIR}/data/packings/oct_n64_p1e-4_s4.h5
+                   -o ${_work}/creep_n64.h5 --sigma-ext 2e-5 --duration 20 --frames-every 2 --frames-per-decade 5
+                   --threads 1 --quiet)
+  set_tests_properties(python_module_trajectory PROPERTIES LABELS python FIXTURES_SETUP creepkit_module)
+  file(MAKE_DIRECTORY ${_work})
+  file(GLOB _suites CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/module/test_*.py)
+  foreach(_suite IN LISTS _suites)
+    get_filename_component(_name ${_suite} NAME_WE)
+    add_test(NAME python_module_${_name}
+             COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${_suite}
+             WORKING_DIRECTORY ${_work})
+    set_tests_properties(python_module_${_name} PROPERTIES LABELS python TIMEOUT 300
+                         FIXTURES_REQUIRED creepkit_module ENVIRONMENT "${_env}")
+  endforeach()
+endif()
+
 # --- source size limits: no file over 600 lines, no function over 120 (scripts/check-sizes.py) ---
 # The directories held to the limits; the list grows as the other sources meet them.
-set(CREEPKIT_SIZE_CHECKED_PATHS ${PROJECT_SOURCE_DIR}/libcore/src ${PROJECT_SOURCE_DIR}/libcore/types/src)
+set(CREEPKIT_SIZE_CHECKED_PATHS ${PROJECT_SOURCE_DIR}/libcore/src ${PROJECT_SOURCE_DIR}/libcore/types/src
+    ${PROJECT_SOURCE_DIR}/python/src)
 add_test(NAME source_sizes COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check-sizes.py ${CREEPKIT_SIZE_CHECKED_PATHS})
 set_tests_properties(source_sizes PROPERTIES LABELS fast)
 
