@@ -92,6 +92,20 @@ void BM_AffineFit(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations() * st.range(0));
 }
 
+// One fit_affine() call, its result arrays allocated afresh each time: the C++ side of the Python binding's
+// creepkit.affine_fit, which must hand a new result to Python (bench/python_affine_fit.py compares the two).
+void BM_FitAffineOnce(benchmark::State& st) {
+  const System& s = system_of(static_cast<std::size_t>(st.range(0)));
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(static_cast<int>(st.range(1)));
+  for (auto _ : st) {
+    const AffineFitResult r = creepkit::analysis::fit_affine(s.nl, s.ca, s.sa, s.cb, s.sb);
+    benchmark::DoNotOptimize(r.D2.data());
+  }
+  omp_set_num_threads(saved);
+  st.SetItemsProcessed(st.iterations() * st.range(0));
+}
+
 }  // namespace
 
 // Args: N, threads, store_tensors.
@@ -99,5 +113,7 @@ BENCHMARK(BM_AffineFit)
     ->Args({4096, 1, 1})->Args({4096, 2, 1})->Args({4096, 1, 0})
     ->Args({1000000, 1, 1})->Args({1000000, 2, 1})->Args({1000000, 1, 0})->Args({1000000, 2, 0})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
+// Args: N, threads.
+BENCHMARK(BM_FitAffineOnce)->Args({1000000, 1})->Args({1000000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();
