@@ -24,6 +24,7 @@ option(CREEPKIT_INSTALL "Install creepkit's headers, libraries, apps and CMake p
        ${PROJECT_IS_TOP_LEVEL})
 option(CREEPKIT_WARNINGS_AS_ERRORS "Compile creepkit's own sources with -Werror" ${PROJECT_IS_TOP_LEVEL})
 option(CREEPKIT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(CREEPKIT_BUILD_PYTHON "Build the Python module creepkit (pybind11; skipped with a message if missing)" ON)
 option(CREEPKIT_FUZZ "Build the libFuzzer targets of tests/fuzz (Clang; everything instrumented with ASan + UBSan)" OFF)
 
 if(CREEPKIT_FUZZ AND NOT CREEPKIT_BUILD_IO)
@@ -39,6 +40,9 @@ add_subdirectory(libcore)
 add_subdirectory(libanalysis)
 if(CREEPKIT_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+if(CREEPKIT_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 # The sanitizer options of tests that read untrusted files: libhdf5 allocates sizes it reads from a file
 # before it checks them; glibc refuses an impossible size and HDF5 reports an error, so ASan must return

@@ -7,7 +7,7 @@
 //     along ±e_k, fits half of it and keeps |δ/2|² from that one and |δ/2|² from the opposite one:
 //     D²_j = |δ|²/2. Mean D² = (6 + 6/2)|δ|²/64 = 9|δ|²/64.
 #include <creepkit/analysis/affine_fit.hpp>
-#include <creepkit/analysis/neighbor_list.hpp>
+#include <creepkit/analysis/neighborhoods.hpp>
 #include <creepkit/core/cell.hpp>
 
 #include <Eigen/Core>
@@ -34,7 +34,7 @@ int main() {
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
       for (int k = 0; k < 4; ++k) s.emplace_back((i + 0.5) / 4.0, (j + 0.5) / 4.0, (k + 0.5) / 4.0);
-  const ca::NeighborList neighbors = ca::neighbors_within(cell_a, s, 1.2);
+  const ca::Neighborhoods neighbors = ca::neighbors_within(cell_a, s, 1.2);
 
   const ca::AffineFitResult affine = ca::fit_affine(neighbors, cell_a, s, cell_b, s);
   std::vector<Eigen::Vector3d> s_moved = s;
