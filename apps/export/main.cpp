@@ -5,6 +5,7 @@
 #include "cli.hpp"
 #include "parse_numbers.hpp"
 #include "frame_export.hpp"
+#include "lammps_data.hpp"
 
 #include "creepkit/core/format.hpp"
 #include "creepkit/io/atomic_file.hpp"
@@ -167,11 +168,13 @@ int main(int argc, char** argv) {
     std::string input, output, format, frames = "all", analysis, interval, shape_file, traj_format = "auto";
     po::options_description opts("Export");
     opts.add_options()                                                                                            //
-        ("format", po::value<std::string>(&format)->required(), "lammps-dump | extxyz")                          //
+        ("format", po::value<std::string>(&format)->required(),
+         "lammps-dump | extxyz | lammps-data (one frame as a LAMMPS data file, atom_style sphere + Quaternions)")                          //
         ("output,o", po::value<std::string>(&output)->required(),
          "output file (all frames in one file), written under a temporary name and renamed")                     //
         ("frames", po::value<std::string>(&frames)->default_value("all"),
-         "all | log | uniform | requested (creepkit frame kinds, with the start frame) | K,K,... (frame indices)")  //
+         "all | log | uniform | requested (creepkit frame kinds, with the start frame) | K,K,... (frame indices); "
+         "lammps-data takes exactly one frame, by default the last")  //
         ("analysis", po::value<std::string>(&analysis),
          "creepkit-analyze result: add its per-grain gamma, D2 [d_p^2], eps_xx and valid of one interval to "
          "every exported frame")                                                                                 //
@@ -192,7 +195,7 @@ int main(int argc, char** argv) {
     pos.add("input", 1);
     po::variables_map vm;
     const std::string usage =
-        app + " TRAJ.h5 --format lammps-dump|extxyz -o OUT [--frames all|log|uniform|K,K,..]\n"
+        app + " TRAJ.h5 --format lammps-dump|extxyz|lammps-data -o OUT [--frames all|log|uniform|K,K,..]\n"
               "                [--analysis ANALYSIS.h5 --interval K|TA:TB] [options]\n\n"
               "Writes the frames of a trajectory for OVITO: positions [d_p] wrapped into the cell with image\n"
               "counters (LAMMPS ix iy iz / extxyz map_shift), orientation quaternions, grain ids, and with\n"
@@ -203,6 +206,10 @@ int main(int argc, char** argv) {
               "    OVITO maps quatw..quatk to Orientation.W/X/Y/Z by itself.\n"
               "  extxyz: Properties=species:S:1:pos:R:3:orientation:R:4:id:I:1:map_shift:I:3[...]; the\n"
               "    orientation columns are in OVITO's order X Y Z W.\n"
+              "  lammps-data: one frame for LAMMPS' read_data (atom_style sphere, LAMMPS atom ID = grain id + 1,\n"
+              "    diameter d_p, mass = grain volume) with a Quaternions section (w x y z) for\n"
+              "    'fix q all property/atom d2_quat 4 ghost yes' and 'read_data FILE fix q NULL Quaternions'\n"
+              "    (docs/lammps.md); no shape file.\n"
               "The grain shape is written beside the output as a Wavefront .obj (in-sphere diameter 1 = 1 length\n"
               "unit of the export). To see the grains in OVITO: File > Load File (the export), then in the pipeline\n"
               "open Particle types, select the type (lammps-dump: type 1; extxyz: the shape name), set its shape to\n"
@@ -210,13 +217,15 @@ int main(int argc, char** argv) {
               "(the mesh already has its true size). Orientation then rotates each grain, body frame to lab frame.";
     if (!creepkit::app::parse_command_line(argc, argv, app, usage, visible, pos, vm, common, &hidden)) return 0;
     creepkit::app::apply_threads(common.threads);
-    if (format != "lammps-dump" && format != "extxyz")
-      throw po::error("--format '" + format + "' is not lammps-dump or extxyz");
+    if (format != "lammps-dump" && format != "extxyz" && format != "lammps-data")
+      throw po::error("--format '" + format + "' is not lammps-dump, extxyz or lammps-data");
+    if (format == "lammps-data" && vm["frames"].defaulted()) frames = "last";
     if (vm.count("analysis") != vm.count("interval")) throw po::error("--analysis and --interval go together");
 
     std::unique_ptr<io::TrajectoryReader> reader = io::open_trajectory(input, io::parse_trajectory_format(traj_format));
     std::vector<std::string> warnings = reader->warnings();
-    const std::vector<std::int64_t> sel = select_frames(frames, *reader);
+    const std::vector<std::int64_t> sel =
+        frames == "last" ? std::vector<std::int64_t>{reader->n_frames() - 1} : select_frames(frames, *reader);
     const std::string shape = shape_name(*reader, warnings);
     const core::ConvexPolyhedron polyhedron = [&]() {
       try {
@@ -225,6 +234,25 @@ int main(int argc, char** argv) {
         throw std::runtime_error(input + ": /parameters shape '" + shape + "': " + e.what());
       }
     }();
+
+    if (format == "lammps-data") {
+      if (sel.size() != 1 || sel.front() < 0)
+        throw po::error("--format lammps-data writes one frame; --frames selects " + std::to_string(sel.size()));
+      if (!analysis.empty()) throw po::error("--analysis does not go with --format lammps-data");
+      const creepkit::app::exporter::FileFrame ff = creepkit::app::exporter::to_file_frame(reader->read_frame(sel[0]));
+      std::string text;
+      creepkit::app::exporter::append_lammps_data(
+          text, ff, polyhedron,
+          input + " frame " + std::to_string(sel[0]) + " (step " + std::to_string(ff.step) + ", time " +
+              core::format_shortest(ff.time) + "), in the triangular gauge of its cell, shape " + shape);
+      write_text(output, text);
+      if (!common.quiet) {
+        for (const auto& w : warnings) std::cerr << app << ": warning: " << w << "\n";
+        std::cerr << app << ": wrote frame " << sel[0] << " of " << reader->n_grains() << " grains to " << output
+                  << " (lammps-data)\n";
+      }
+      return 0;
+    }
 
     creepkit::app::exporter::GrainColumns extra;
     const bool with_time = vm.count("no-time") == 0;
