@@ -9,6 +9,9 @@ PKGS="build-essential make cmake ninja-build pkg-config git
 libeigen3-dev libhdf5-dev libfftw3-dev libboost-program-options-dev nlohmann-json3-dev librandom123-dev
 libgtest-dev libgmock-dev googletest libbenchmark-dev
 clang libclang-rt-14-dev libomp-dev"  # the sanitizer build of `make test` (Clang, its ASan/UBSan runtimes, OpenMP)
+# The LAMMPS backend (lammps/, docs/lammps.md): LAMMPS 2022-01 and its headers, MPI, the fmt headers LAMMPS'
+# headers include
+PKGS="$PKGS lammps liblammps-dev libopenmpi-dev openmpi-bin libfmt-dev"
 # Tools and Python cross-checks (Debian's /usr/bin/python3, never pyenv's)
 PKGS="$PKGS hdf5-tools python3 python3-numpy python3-h5py python3-mdanalysis python3-matplotlib"
 
