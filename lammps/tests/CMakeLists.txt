@@ -1,0 +1,46 @@
+# Tests of pair_style creepkit/overlap against the built-in engine (docs/lammps.md, "Tests"): a jammed
+# N = 64 packing (P = 1e-3, symmetric-gauge cell, so LAMMPS' box is a rotated, tilted copy of it) exported
+# to a LAMMPS data file, run 0 under creepkit-lmp serially and on 2 MPI ranks, with newton_pair on and off,
+# each result compared contact by contact, grain by grain and in total with evaluate_configuration.
+# Label "lammps" (Release build; the sanitizer build does not build LAMMPS code).
+add_executable(creepkit_lammps_compare compare_with_engine.cpp)
+target_link_libraries(creepkit_lammps_compare PRIVATE creepkit::io creepkit_warnings)
+
+set(_packing ${PROJECT_SOURCE_DIR}/tests/data/packings/oct_n64_p1e-3_s3.h5)
+set(_work ${CMAKE_CURRENT_BINARY_DIR})
+set(_data ${_work}/oct_n64_p1e-3_s3.data)
+# Relative agreement asked of every check (compare_with_engine.cpp says relative to what).
+set(CREEPKIT_LAMMPS_TOLERANCE 1e-12)
+# Open MPI's mpiexec: root needs --allow-run-as-root; --oversubscribe lets 2 ranks start on a machine
+# that reports fewer free slots.
+set(CREEPKIT_MPIEXEC_FLAGS --allow-run-as-root --oversubscribe CACHE STRING "flags of mpiexec in the LAMMPS tests")
+
+add_test(NAME LammpsExport.PackingBecomesADataFileInTheTriangularGauge
+         COMMAND creepkit-export ${_packing} --format lammps-data -o ${_data})
+set_tests_properties(LammpsExport.PackingBecomesADataFileInTheTriangularGauge PROPERTIES
+                     FIXTURES_SETUP lammps_data LABELS lammps)
+
+foreach(_np 1 2)
+  foreach(_newton on off)
+    set(_case np${_np}_newton_${_newton})
+    set(_out ${_work}/${_case})
+    set(_lmp $<TARGET_FILE:creepkit-lmp> -in ${CMAKE_CURRENT_SOURCE_DIR}/contact_forces.in -log none
+             -var data ${_data} -var out ${_out} -var newton ${_newton})
+    if(_np EQUAL 1)
+      set(_command ${_lmp})
+    else()
+      set(_command ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${_np} ${CREEPKIT_MPIEXEC_FLAGS} ${_lmp})
+    endif()
+    add_test(NAME LammpsPairStyle.RunsOnThePacking_${_case}
+             COMMAND ${CMAKE_COMMAND} -DOUT=${_out} -DNPROCS=${_np} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_lmp.cmake
+                     -- ${_command})
+    set_tests_properties(LammpsPairStyle.RunsOnThePacking_${_case} PROPERTIES
+                         FIXTURES_REQUIRED lammps_data FIXTURES_SETUP lammps_${_case} LABELS lammps
+                         PROCESSORS ${_np} ENVIRONMENT "OMP_NUM_THREADS=1")
+    add_test(NAME LammpsPairStyle.ForcesTorquesEnergyAndStressEqualTheBuiltinEngine_${_case}
+             COMMAND creepkit_lammps_compare ${_packing} ${_out}.grains.dump ${_out}.pairs.dump
+                     ${_out}.values.txt ${CREEPKIT_LAMMPS_TOLERANCE})
+    set_tests_properties(LammpsPairStyle.ForcesTorquesEnergyAndStressEqualTheBuiltinEngine_${_case} PROPERTIES
+                         FIXTURES_REQUIRED lammps_${_case} LABELS lammps ENVIRONMENT "OMP_NUM_THREADS=1")
+  endforeach()
+endforeach()
