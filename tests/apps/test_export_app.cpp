@@ -1,6 +1,7 @@
 // creepkit-export end to end: a synthetic creepkit trajectory (triclinic symmetric-gauge cell, grains with
-// non-zero image counters, asymmetric quaternions) is exported as a LAMMPS dump and as extended XYZ; our
-// LAMMPS reader and a small extxyz parser in this test must recover the lattice, the unwrapped positions
+// non-zero image counters, asymmetric quaternions) is exported as a LAMMPS dump, as extended XYZ and as a
+// LAMMPS data file; our LAMMPS reader and small extxyz and data-file parsers in this test must recover the
+// lattice, the unwrapped positions
 // and the orientations to 1e-12, the per-grain results of an analysis interval exactly, and the shape file
 // must be the octahedron of docs/model.md §1.1. Bad input fails with one line and a non-zero exit.
 #include "creepkit/core/frame.hpp"
@@ -345,6 +346,91 @@ TEST(ExportApp, ShapeFileIsTheOctahedronWithUnitInsphereDiameter) {
     const Vector3d n = (b - a).cross(c - a).normalized();
     EXPECT_NEAR(n.dot(a), 0.5, 1e-15);  // outward (counter-clockwise) faces at the in-radius d_p/2
   }
+}
+
+// A LAMMPS data file of creepkit-export --format lammps-data read back: box, atoms (sphere columns),
+// quaternions; LAMMPS IDs are grain ids + 1.
+struct DataFile {
+  Matrix3d h = Matrix3d::Zero();
+  std::vector<std::int64_t> id;
+  std::vector<Vector3d> su;
+  std::vector<Quaterniond> q;
+  std::vector<double> diameter, density;
+};
+DataFile read_data_file(const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  DataFile d;
+  std::map<std::int64_t, std::size_t> row_of;
+  std::vector<Vector3d> x;
+  std::vector<Eigen::Vector3i> image;
+  std::string section;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    if (line.find("xlo xhi") != std::string::npos) ls >> d.h(0, 0) >> d.h(0, 0);
+    else if (line.find("ylo yhi") != std::string::npos) ls >> d.h(1, 1) >> d.h(1, 1);
+    else if (line.find("zlo zhi") != std::string::npos) ls >> d.h(2, 2) >> d.h(2, 2);
+    else if (line.find("xy xz yz") != std::string::npos) ls >> d.h(0, 1) >> d.h(0, 2) >> d.h(1, 2);
+    else if (line.rfind("Atoms # sphere", 0) == 0 || line.rfind("Quaternions", 0) == 0) section = line;
+    else if (!line.empty() && section.rfind("Atoms", 0) == 0) {
+      std::int64_t tag = 0;
+      int type = 0;
+      double dia = 0.0, rho = 0.0;
+      Vector3d r;
+      Eigen::Vector3i n;
+      ls >> tag >> type >> dia >> rho >> r.x() >> r.y() >> r.z() >> n.x() >> n.y() >> n.z();
+      EXPECT_EQ(type, 1);
+      row_of[tag] = d.id.size();
+      d.id.push_back(tag - 1);
+      d.diameter.push_back(dia);
+      d.density.push_back(rho);
+      x.push_back(r);
+      image.push_back(n);
+    } else if (!line.empty() && section == "Quaternions") {
+      std::int64_t tag = 0;
+      double w = 0, a = 0, b = 0, c = 0;
+      ls >> tag >> w >> a >> b >> c;
+      d.q.resize(d.id.size());
+      d.q.at(row_of.at(tag)) = Quaterniond(w, a, b, c);
+    }
+  }
+  for (std::size_t i = 0; i < x.size(); ++i) d.su.push_back(d.h.inverse() * x[i] + image[i].cast<double>());
+  return d;
+}
+
+TEST(ExportApp, LammpsDataHoldsOneFrameInTheTriangularGaugeWithItsQuaternions) {
+  const fs::path dir = creepkit::test::scratch_dir("export");
+  const std::vector<core::Frame> frames = make_frames();
+  write_trajectory(frames, dir / "traj.h5");
+  const fs::path err = dir / "err.txt";
+  const std::string traj = (dir / "traj.h5").string();
+  ASSERT_EQ(run_export(traj + " --format lammps-data -o " + (dir / "last.data").string() + " -q", err), 0) << slurp(err);
+  const std::string text = slurp(dir / "last.data");
+  EXPECT_THAT(text, ::testing::HasSubstr("\n40 atoms\n1 atom types\n"));
+  const DataFile d = read_data_file(text);
+  ASSERT_EQ(d.q.size(), static_cast<std::size_t>(kN));
+  // The last frame by default: its cell, unwrapped positions and orientations, rotated by one Qᵀ.
+  auto orig = io::open_trajectory(dir / "traj.h5");
+  expect_same_frame(orig->read_frame(kFrames - 1), d.h, by_id(d.id, d.su, d.q));
+  for (std::size_t i = 0; i < d.q.size(); ++i) {
+    EXPECT_NEAR(d.diameter[i], 1.0, 1e-15);                                      // in-sphere diameter d_p
+    EXPECT_NEAR(d.density[i] * M_PI / 6.0, std::sqrt(3.0) / 2.0, 1e-15);         // mass = octahedron volume
+    EXPECT_NEAR(d.q[i].norm(), 1.0, 1e-15);
+  }
+  ASSERT_EQ(run_export(traj + " --format lammps-data -o " + (dir / "first.data").string() + " --frames 0 -q", err), 0);
+  const DataFile d0 = read_data_file(slurp(dir / "first.data"));
+  expect_same_frame(orig->read_frame(0), d0.h, by_id(d0.id, d0.su, d0.q));
+  // One frame only; a tilt LAMMPS refuses is refused here.
+  EXPECT_EQ(run_export(traj + " --format lammps-data -o " + (dir / "two.data").string() + " --frames 0,1", err), 2);
+  EXPECT_THAT(slurp(err), ::testing::HasSubstr("writes one frame"));
+  std::vector<core::Frame> tilted = make_frames();
+  Matrix3d h;
+  h << 5.0, 2.6, 0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 5.0;  // upper triangular already: xy = 2.6 > lx/2
+  for (auto& f : tilted) f.cell = core::Cell::from_h(h);
+  write_trajectory(tilted, dir / "tilted.h5");
+  EXPECT_EQ(run_export((dir / "tilted.h5").string() + " --format lammps-data -o " + (dir / "t.data").string(), err), 1);
+  EXPECT_THAT(slurp(err), ::testing::HasSubstr("tilt xy = 2.6 exceeds half of lx = 5"));
+  EXPECT_FALSE(fs::exists(dir / "t.data"));
 }
 
 TEST(ExportCommandLine, FailsWithOneLineNamingTheProblem) {
