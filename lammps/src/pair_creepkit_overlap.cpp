@@ -54,6 +54,10 @@ void PairCreepkitOverlap::fail(const std::string& message) {
   error->all(FLERR, std::string("pair_style creepkit/overlap: ") + message);
 }
 
+void PairCreepkitOverlap::fail_one(const std::string& message) {
+  error->one(FLERR, std::string("pair_style creepkit/overlap: ") + message);
+}
+
 void PairCreepkitOverlap::allocate() {
   allocated = 1;
   const int n = atom->ntypes;
@@ -137,7 +141,7 @@ void PairCreepkitOverlap::prepare_grain(int i) {
   const double* qa = quaternions()[i];
   const Eigen::Quaterniond q(qa[0], qa[1], qa[2], qa[3]);
   if (!(std::abs(q.norm() - 1.0) <= 1e-6))
-    fail("atom " + std::to_string(atom->tag[i]) + ": d2_quat (" + std::to_string(qa[0]) + ", " +
+    fail_one("atom " + std::to_string(atom->tag[i]) + ": d2_quat (" + std::to_string(qa[0]) + ", " +
          std::to_string(qa[1]) + ", " + std::to_string(qa[2]) + ", " + std::to_string(qa[3]) +
          ") is not a unit quaternion (|q| - 1 beyond 1e-6)");
   const core::ConvexPolyhedron& shape = *shape_of_type_[static_cast<std::size_t>(atom->type[i])];
@@ -157,8 +161,8 @@ core::PairResult PairCreepkitOverlap::evaluate(int i, int j) const {
 
 void PairCreepkitOverlap::check_pair(int i, int j, const core::PairResult& r) {
   if (r.ok()) return;
-  error->one(FLERR, std::string("pair_style creepkit/overlap: atoms ") + std::to_string(atom->tag[i]) + " and " +
-                        std::to_string(atom->tag[j]) + ": contact kernel error " + core::describe_pair_flags(r.flags));
+  fail_one("atoms " + std::to_string(atom->tag[i]) + " and " + std::to_string(atom->tag[j]) +
+           ": contact kernel error " + core::describe_pair_flags(r.flags));
 }
 
 void PairCreepkitOverlap::tally_energy(int i, int j, int nlocal, int newton, double energy) {

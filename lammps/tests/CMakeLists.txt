@@ -44,3 +44,15 @@ foreach(_np 1 2)
                          FIXTURES_REQUIRED lammps_${_case} LABELS lammps ENVIRONMENT "OMP_NUM_THREADS=1")
   endforeach()
 endforeach()
+
+# What the pair style refuses, with the message it gives (LAMMPS exits with status 1 after an ERROR line;
+# "ERROR on proc K" for a condition of one rank's atoms).
+set(_refusal_no_torque "needs per-atom torques: atom_style sphere")
+set(_refusal_no_quaternions "needs the per-atom array d2_quat of 4 columns")
+set(_refusal_unset_quaternions "atom 1: d2_quat .* is not a unit quaternion")
+foreach(_name IN ITEMS no_torque no_quaternions unset_quaternions)
+  add_test(NAME LammpsPairStyle.Refuses_${_name}
+           COMMAND creepkit-lmp -in ${CMAKE_CURRENT_SOURCE_DIR}/refuses_${_name}.in -log none)
+  set_tests_properties(LammpsPairStyle.Refuses_${_name} PROPERTIES LABELS lammps
+                       PASS_REGULAR_EXPRESSION "ERROR( on proc [0-9]+)?: pair_style creepkit/overlap: ${_refusal_${_name}}")
+endforeach()

@@ -62,7 +62,8 @@ class PairCreepkitOverlap : public LAMMPS_NS::Pair {
 
  private:
   void allocate();
-  [[noreturn]] void fail(const std::string& message);
+  [[noreturn]] void fail(const std::string& message);      ///< error->all: every rank reaches it
+  [[noreturn]] void fail_one(const std::string& message);  ///< error->one: a condition of one rank's atoms
   double** quaternions();  ///< atom->darray of d2_quat, checked in init_style
   /// Fills the per-atom kernel data of atoms [0, n) (local and ghost) from their types and quaternions.
   void prepare_grains(int n);
