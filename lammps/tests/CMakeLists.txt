@@ -1,7 +1,8 @@
 # Tests of pair_style creepkit/overlap against the built-in engine (docs/lammps.md, "Tests"): a jammed
 # N = 64 packing (P = 1e-3, symmetric-gauge cell, so LAMMPS' box is a rotated, tilted copy of it) exported
 # to a LAMMPS data file, run 0 under creepkit-lmp serially and on 2 MPI ranks, with newton_pair on and off,
-# each result compared contact by contact, grain by grain and in total with evaluate_configuration.
+# each result compared contact by contact, grain by grain and in total with evaluate_configuration; the
+# same positions as cubes for the general kernel.
 # Label "lammps" (Release build; the sanitizer build does not build LAMMPS code).
 add_executable(creepkit_lammps_compare compare_with_engine.cpp)
 target_link_libraries(creepkit_lammps_compare PRIVATE creepkit::io creepkit_warnings)
@@ -44,6 +45,26 @@ foreach(_np 1 2)
                          FIXTURES_REQUIRED lammps_${_case} LABELS lammps ENVIRONMENT "OMP_NUM_THREADS=1")
   endforeach()
 endforeach()
+
+# The general kernel (evaluate_pair of two cubes) behind the same pair style: the packing's positions and
+# orientations taken as cubes of in-sphere diameter 1 (V_p = 1), another configuration of overlapping
+# grains (325 contacts), on 2 ranks with newton_pair off. Its weakest contact (V = 1.9e-8 d_p³) agrees to
+# 1.5e-12 relative, the round-off of LAMMPS' own positions over a shallow contact (docs/lammps.md), so
+# this case asks 1e-11; its per-grain and total checks stay below 1e-14.
+set(_out ${_work}/cubes_np2_newton_off)
+add_test(NAME LammpsPairStyle.RunsOnCubes_np2_newton_off
+         COMMAND ${CMAKE_COMMAND} -DOUT=${_out} -DNPROCS=2 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_lmp.cmake
+                 -- ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${CREEPKIT_MPIEXEC_FLAGS} $<TARGET_FILE:creepkit-lmp>
+                 -in ${CMAKE_CURRENT_SOURCE_DIR}/contact_forces.in -log none -var data ${_data} -var out ${_out}
+                 -var newton off -var shape cube -var volume 1)
+set_tests_properties(LammpsPairStyle.RunsOnCubes_np2_newton_off PROPERTIES
+                     FIXTURES_REQUIRED lammps_data FIXTURES_SETUP lammps_cubes LABELS lammps PROCESSORS 2
+                     ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME LammpsPairStyle.CubeForcesTorquesEnergyAndStressEqualTheBuiltinEngine_np2_newton_off
+         COMMAND creepkit_lammps_compare ${_packing} ${_out}.grains.dump ${_out}.pairs.dump ${_out}.values.txt
+                 1e-11 cube)
+set_tests_properties(LammpsPairStyle.CubeForcesTorquesEnergyAndStressEqualTheBuiltinEngine_np2_newton_off
+                     PROPERTIES FIXTURES_REQUIRED lammps_cubes LABELS lammps ENVIRONMENT "OMP_NUM_THREADS=1")
 
 # What the pair style refuses, with the message it gives (LAMMPS exits with status 1 after an ERROR line;
 # "ERROR on proc K" for a condition of one rank's atoms).

@@ -2,8 +2,11 @@
 // against creepkit's built-in evaluation (evaluate_configuration) of the same packing, rotated into LAMMPS'
 // triangular frame by Qᵀ (h = Q h_tri, docs/model.md §1.4). Exit status 0 when every check holds.
 //
-//   compare_with_engine PACKING.h5 GRAINS.dump PAIRS.dump VALUES.txt TOLERANCE
+//   compare_with_engine PACKING.h5 GRAINS.dump PAIRS.dump VALUES.txt TOLERANCE [SHAPE]
 //
+// The contact model is the packing's (/parameters); with SHAPE, its grains are taken as that preset shape
+// of in-sphere diameter 1 with V_p = its volume instead (the same positions and orientations: another
+// configuration of overlapping grains, for the general kernel).
 // GRAINS.dump: dump custom `id fx fy fz tqx tqy tqz c_pea` (per-atom energy). PAIRS.dump: dump local of
 // compute property/local patom1 patom2 and compute pair/local p1..p10 (F_{i←j}, M_{i←j}, M_{j←i}, V).
 // VALUES.txt: `energy U` and `pressure Pxx Pyy Pzz Pxy Pxz Pyz` (compute pressure NULL virial).
@@ -103,13 +106,17 @@ struct Reference {
   Eigen::Matrix3d qt;            // Qᵀ: simulation frame → LAMMPS frame
 };
 
-Reference evaluate_packing(const std::string& path) {
+Reference evaluate_packing(const std::string& path, const std::string& shape) {
   auto reader = creepkit::io::open_trajectory(path);
   const ck::Frame frame = reader->read_frame(reader->n_frames() - 1);
   const ck::State state = ck::state_from_frame(frame);
   const auto params = reader->parameters();
   if (!params) throw std::runtime_error(path + ": no /parameters (contact model)");
-  const ck::ContactModel model = creepkit::io::packing_parameters_from_json(*params).model;
+  ck::ContactModel model = creepkit::io::packing_parameters_from_json(*params).model;
+  if (!shape.empty()) {
+    model.shapes = {ck::make_shape(shape, 1.0)};
+    model.law.normalising_volume = model.shapes.front().volume();
+  }
   Reference r;
   r.ev = ck::evaluate_configuration(state, model);
   if (!r.ev.ok()) throw std::runtime_error(path + ": the built-in evaluation flagged grains or pairs");
@@ -193,14 +200,14 @@ void compare_totals(const Reference& ref, const Values& v, Report& report) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 6) {
-    std::cerr << "usage: compare_with_engine PACKING.h5 GRAINS.dump PAIRS.dump VALUES.txt TOLERANCE\n";
+  if (argc != 6 && argc != 7) {
+    std::cerr << "usage: compare_with_engine PACKING.h5 GRAINS.dump PAIRS.dump VALUES.txt TOLERANCE [SHAPE]\n";
     return 2;
   }
   try {
     Report report;
     report.tolerance = std::stod(argv[5]);
-    const Reference ref = evaluate_packing(argv[1]);
+    const Reference ref = evaluate_packing(argv[1], argc == 7 ? argv[6] : "");
     compare_contacts(ref, argv[3], report);
     compare_grains(ref, argv[2], report);
     compare_totals(ref, read_values(argv[4]), report);
