@@ -36,6 +36,6 @@ add_executable(creepkit-lmp app/main.cpp)
 target_link_libraries(creepkit-lmp PRIVATE creepkit_lammps creepkit_warnings)
 set_target_properties(creepkit-lmp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
-if(CREEPKIT_BUILD_TESTS)
+if(CREEPKIT_BUILD_TESTS AND CREEPKIT_BUILD_APPS)  # the tests run creepkit-export
   add_subdirectory(tests)
 endif()
