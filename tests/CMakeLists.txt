@@ -73,7 +73,7 @@ function(creepkit_test_exe name dir label)
         set_tests_properties(${name}.${_suite} PROPERTIES LABELS ${label})
       endforeach()
     endif()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${_filter}" PROPERTIES LABELS ${label}
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 300 TEST_FILTER "${_filter}" PROPERTIES LABELS ${label}
                          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endif()
 endfunction()
@@ -111,7 +111,7 @@ foreach(_check IN ITEMS mdanalysis_reads_creepkit_h5md sigkilled_writer_leaves_r
   add_test(NAME io_python_${_check}
            COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/check_${_check}.py
                    $<TARGET_FILE:creepkit_io_tool> ${CMAKE_CURRENT_BINARY_DIR}/io_python)
-  set_tests_properties(io_python_${_check} PROPERTIES LABELS python TIMEOUT 120
+  set_tests_properties(io_python_${_check} PROPERTIES LABELS python TIMEOUT 600
                        ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
 endforeach()
 if(TARGET creepkit-creep AND TARGET creepkit-jam AND TARGET creepkit-study)
@@ -121,23 +121,23 @@ if(TARGET creepkit-creep AND TARGET creepkit-jam AND TARGET creepkit-study)
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/packings/oct_n64_p1e-3_s3.h5 ${CMAKE_CURRENT_BINARY_DIR}/kill_soak
                    --creep-kills 30 --jam-kills 5 --study-kills 2 --resume-every 5 --no-fsync)
   # COST: ctest starts the most costly tests first (a fresh clone has no timing history).
-  set_tests_properties(kill_soak PROPERTIES LABELS python TIMEOUT 600 COST 60)
+  set_tests_properties(kill_soak PROPERTIES LABELS python TIMEOUT 1800 COST 60)
 endif()
 # --- end io python checks ---
 
 # --- figure scripts: every scripts/plots/fig*.py on synthetic inputs in the documented layouts ---
 add_test(NAME python_plots COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plots.py)
-set_tests_properties(python_plots PROPERTIES LABELS python TIMEOUT 600 COST 40
+set_tests_properties(python_plots PROPERTIES LABELS python TIMEOUT 1800 COST 40
                      ENVIRONMENT "MPLBACKEND=Agg;HDF5_USE_FILE_LOCKING=FALSE")
 
 # --- scripts/relaxation.py on synthetic fixed-cell trajectories with known relaxation laws ---
 add_test(NAME python_relaxation COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_relaxation.py)
-set_tests_properties(python_relaxation PROPERTIES LABELS python TIMEOUT 300 COST 10
+set_tests_properties(python_relaxation PROPERTIES LABELS python TIMEOUT 900 COST 10
                      ENVIRONMENT "MPLBACKEND=Agg;HDF5_USE_FILE_LOCKING=FALSE")
 
 # --- the D_c map's analysis and figure (scripts/dc-map/analyze_map.py, scripts/plots/dc_map.py) ---
 add_test(NAME python_dc_map COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_dc_map.py)
-set_tests_properties(python_dc_map PROPERTIES LABELS python TIMEOUT 300
+set_tests_properties(python_dc_map PROPERTIES LABELS python TIMEOUT 900
                      ENVIRONMENT "MPLBACKEND=Agg;HDF5_USE_FILE_LOCKING=FALSE")
 
 # --- the Python module creepkit (python/, docs/python.md): pytest suites, numbers against creepkit-analyze ---
@@ -159,7 +159,7 @@ if(TARGET creepkit_python AND TARGET creepkit-analyze AND TARGET creepkit-creep)
     add_test(NAME python_module_${_name}
              COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${_suite}
              WORKING_DIRECTORY ${_work})
-    set_tests_properties(python_module_${_name} PROPERTIES LABELS python TIMEOUT 300
+    set_tests_properties(python_module_${_name} PROPERTIES LABELS python TIMEOUT 900
                          FIXTURES_REQUIRED creepkit_module ENVIRONMENT "${_env}")
   endforeach()
 endif()

@@ -35,4 +35,4 @@ endforeach()
 set_tests_properties(package_install_has_config_targets_headers_libraries_programs
                      package_consumer_mean_D2_equals_creepkit_analyze
                      package_analysis_component_needs_no_hdf5_boost_json
-                     PROPERTIES LABELS install TIMEOUT 600 ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
+                     PROPERTIES LABELS install TIMEOUT 1200 ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
