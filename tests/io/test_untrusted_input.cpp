@@ -195,3 +195,12 @@ TEST(UntrustedTrajectory, ChunkPlacedOverTheSuperblockIsAnErrorNotAHeapOverflow)
   const std::string p = kCorpus + "h5md_trajectory/regression_chunk_over_superblock.h5md";
   EXPECT_THAT(error_of(p), HasSubstr(p + ": /particles/"));
 }
+
+TEST(UntrustedCheckpoint, EmptyStringPointingAtA4GbHeapObjectIsAnErrorNotA4GbCopy) {
+  // /options is a string of length 0 whose element still refers to a global heap object claiming
+  // 2^32 - 137 bytes: libhdf5 1.10 read the object and copied its claimed size.
+  const std::string p = kCorpus + "checkpoint/regression_empty_string_4gb_object.ckpt";
+  const std::string m = read_error([](const std::string& f) { ck::io::read_checkpoint(f); }, p);
+  EXPECT_THAT(m, HasSubstr(p + ": /options"));
+  EXPECT_THAT(m, HasSubstr("corrupt global heap object"));
+}

@@ -38,8 +38,13 @@ std::map<std::uint64_t, std::uint64_t> collection_objects(FileView& f, std::uint
 }  // namespace
 
 void check_vl_strings(hid_t dset, std::size_t n_elements, const std::string& where) {
+  if (n_elements == 0) return;
   const haddr_t offset = H5Dget_offset(dset);
-  if (offset == HADDR_UNDEF || n_elements == 0) return;
+  // Without contiguous storage (compact, chunked, or never written, which reads the fill value: a VL
+  // element of its own, pointing into a global heap) the elements cannot be found to be checked.
+  if (offset == HADDR_UNDEF)
+    throw std::runtime_error(where + ": variable-length strings not stored contiguously in the file are not read "
+                                     "(their heap references cannot be checked)");
   FileView f = open_view(dset, where);
   const std::size_t element = 4 + f.addr_bytes + 4;
   std::vector<unsigned char> raw;
@@ -49,7 +54,9 @@ void check_vl_strings(hid_t dset, std::size_t n_elements, const std::string& whe
   for (std::size_t k = 0; k < n_elements; ++k) {
     const unsigned char* e = &raw[k * element];
     const std::uint64_t length = le(e, 4), addr = le(e + 4, f.addr_bytes), idx = le(e + 4 + f.addr_bytes, 4);
-    if (length == 0) continue;  // empty string: libhdf5 does not read the heap
+    // An empty string as libhdf5 writes it refers to no heap object; any other reference is read, whatever
+    // the length says (a length of 0 pointing at a 4 GB object made libhdf5 copy 4 GB).
+    if (length == 0 && addr == 0 && idx == 0) continue;
     auto it = parsed.find(addr);
     if (it == parsed.end()) it = parsed.emplace(addr, collection_objects(f, addr)).first;
     const auto obj = it->second.find(idx);

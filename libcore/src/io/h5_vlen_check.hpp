@@ -14,9 +14,10 @@
 
 namespace creepkit::io::detail {
 
-/// Checks the first n_elements VL string elements of a contiguous dataset. Compact and chunked
-/// datasets (no file offset for their raw data) are not checked. Throws std::runtime_error
-/// "<where>: ..." for a corrupt element or collection.
+/// Checks the first n_elements VL string elements of a contiguous dataset. A VL dataset without contiguous
+/// storage (compact, chunked, or never written: libhdf5 then converts the fill value, itself a heap
+/// reference) is refused, since its elements cannot be found. An element of length 0 is checked too
+/// unless it refers to no heap object, as libhdf5 writes an empty string. Throws std::runtime_error "<where>: ..." for such a dataset or a corrupt element or collection.
 void check_vl_strings(hid_t dset, std::size_t n_elements, const std::string& where);
 
 }  // namespace creepkit::io::detail
