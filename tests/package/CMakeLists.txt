@@ -36,3 +36,11 @@ set_tests_properties(package_install_has_config_targets_headers_libraries_progra
                      package_consumer_mean_D2_equals_creepkit_analyze
                      package_analysis_component_needs_no_hdf5_boost_json
                      PROPERTIES LABELS install TIMEOUT 1200 ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
+# The Python module from the same prefix: imported from the installed site directory, not the build tree.
+if(TARGET creepkit_python)
+  add_test(NAME package_python_module_imports_from_the_prefix
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_python_prefix.py
+                   ${_prefix}/${CREEPKIT_PYTHON_INSTALL_DIR} ${PROJECT_SOURCE_DIR}/tests/data/foreign/lammps_tri_wrapped.dump)
+  set_tests_properties(package_python_module_imports_from_the_prefix PROPERTIES LABELS install TIMEOUT 600
+                       FIXTURES_REQUIRED creepkit_installed ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
+endif()
