@@ -2,7 +2,7 @@
 // of a stored trajectory (creepkit H5MD, any H5MD 1.1 file, LAMMPS text dump), over the grains whose
 // affine fit is valid, with the neighbours within CUTOFF [d_p] at FRAME_A (creepkit/analysis/affine_fit.hpp).
 #include <creepkit/analysis/affine_fit.hpp>
-#include <creepkit/analysis/neighbor_list.hpp>
+#include <creepkit/analysis/neighborhoods.hpp>
 #include <creepkit/analysis/paired_frames.hpp>
 #include <creepkit/io/trajectory_reader.hpp>
 

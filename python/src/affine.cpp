@@ -36,7 +36,7 @@ Neighborhoods from_pairs(std::size_t n, const py::object& obj) {
   const std::span<const std::array<std::int32_t, 2>> pairs(reinterpret_cast<const std::array<std::int32_t, 2>*>(a.data()),
                                                            static_cast<std::size_t>(a.shape(0)));
   py::gil_scoped_release release;
-  return analysis::neighbor_list_from_pairs(n, pairs);
+  return analysis::neighborhoods_from_pairs(n, pairs);
 }
 
 py::array_t<std::int32_t> pairs_of(const Neighborhoods& nl) {
