@@ -24,8 +24,11 @@ option(CREEPKIT_INSTALL "Install creepkit's headers, libraries, apps and CMake p
        ${PROJECT_IS_TOP_LEVEL})
 option(CREEPKIT_WARNINGS_AS_ERRORS "Compile creepkit's own sources with -Werror" ${PROJECT_IS_TOP_LEVEL})
 option(CREEPKIT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
-option(CREEPKIT_BUILD_PYTHON "Build the Python module creepkit (pybind11; skipped with a message if missing)" ON)
-option(CREEPKIT_BUILD_LAMMPS "Build creepkit-lmp and the LAMMPS pair style (skipped, with a message, without LAMMPS, MPI or fmt)" ON)
+cmake_dependent_option(CREEPKIT_BUILD_PYTHON "Build the Python module creepkit (pybind11; skipped with a message if missing)"
+                       ${PROJECT_IS_TOP_LEVEL} CREEPKIT_BUILD_IO OFF)
+cmake_dependent_option(CREEPKIT_BUILD_LAMMPS
+                       "Build creepkit-lmp and the LAMMPS pair style (skipped, with a message, without LAMMPS, MPI or fmt)"
+                       ${PROJECT_IS_TOP_LEVEL} CREEPKIT_BUILD_IO OFF)
 option(CREEPKIT_FUZZ "Build the libFuzzer targets of tests/fuzz (Clang; everything instrumented with ASan + UBSan)" OFF)
 
 if(CREEPKIT_FUZZ AND NOT CREEPKIT_BUILD_IO)

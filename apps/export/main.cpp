@@ -161,6 +161,34 @@ void write_text(const fs::path& path, const std::string& text) {
 
 }  // namespace
 
+namespace {
+
+/// The --help text of creepkit-export.
+std::string usage_text(const std::string& app) {
+  return app + " TRAJ.h5 --format lammps-dump|extxyz|lammps-data -o OUT [--frames all|log|uniform|K,K,..]\n"
+          "                [--analysis ANALYSIS.h5 --interval K|TA:TB] [options]\n\n"
+          "Writes the frames of a trajectory for OVITO: positions [d_p] wrapped into the cell with image\n"
+          "counters (LAMMPS ix iy iz / extxyz map_shift), orientation quaternions, grain ids, and with\n"
+          "--analysis the per-grain gamma, D2, eps_xx, valid of one interval (the same values on every frame).\n"
+          "Every frame is rotated into LAMMPS' triangular cell (a1 along x, a2 in the xy plane), positions and\n"
+          "orientations with it; numbers are written with 17 significant digits.\n"
+          "  lammps-dump: ITEM: ATOMS id type x y z ix iy iz quatw quati quatj quatk [gamma D2 eps_xx valid];\n"
+          "    OVITO maps quatw..quatk to Orientation.W/X/Y/Z by itself.\n"
+          "  extxyz: Properties=species:S:1:pos:R:3:orientation:R:4:id:I:1:map_shift:I:3[...]; the\n"
+          "    orientation columns are in OVITO's order X Y Z W.\n"
+          "  lammps-data: one frame for LAMMPS' read_data (atom_style sphere, LAMMPS atom ID = grain id + 1,\n"
+          "    diameter d_p, mass = grain volume) with a Quaternions section (w x y z) for\n"
+          "    'fix q all property/atom d2_quat 4 ghost yes' and 'read_data FILE fix q NULL Quaternions'\n"
+          "    (docs/lammps.md); no shape file.\n"
+          "The grain shape is written beside the output as a Wavefront .obj (in-sphere diameter 1 = 1 length\n"
+          "unit of the export). To see the grains in OVITO: File > Load File (the export), then in the pipeline\n"
+          "open Particle types, select the type (lammps-dump: type 1; extxyz: the shape name), set its shape to\n"
+          "the user-defined mesh (Load shape...) and pick the .obj; keep the per-type radius out of the scaling\n"
+          "(the mesh already has its true size). Orientation then rotates each grain, body frame to lab frame.";
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   const std::string app = "creepkit-export";
   return creepkit::app::run_app(app, [&]() {
@@ -194,27 +222,7 @@ int main(int argc, char** argv) {
     po::positional_options_description pos;
     pos.add("input", 1);
     po::variables_map vm;
-    const std::string usage =
-        app + " TRAJ.h5 --format lammps-dump|extxyz|lammps-data -o OUT [--frames all|log|uniform|K,K,..]\n"
-              "                [--analysis ANALYSIS.h5 --interval K|TA:TB] [options]\n\n"
-              "Writes the frames of a trajectory for OVITO: positions [d_p] wrapped into the cell with image\n"
-              "counters (LAMMPS ix iy iz / extxyz map_shift), orientation quaternions, grain ids, and with\n"
-              "--analysis the per-grain gamma, D2, eps_xx, valid of one interval (the same values on every frame).\n"
-              "Every frame is rotated into LAMMPS' triangular cell (a1 along x, a2 in the xy plane), positions and\n"
-              "orientations with it; numbers are written with 17 significant digits.\n"
-              "  lammps-dump: ITEM: ATOMS id type x y z ix iy iz quatw quati quatj quatk [gamma D2 eps_xx valid];\n"
-              "    OVITO maps quatw..quatk to Orientation.W/X/Y/Z by itself.\n"
-              "  extxyz: Properties=species:S:1:pos:R:3:orientation:R:4:id:I:1:map_shift:I:3[...]; the\n"
-              "    orientation columns are in OVITO's order X Y Z W.\n"
-              "  lammps-data: one frame for LAMMPS' read_data (atom_style sphere, LAMMPS atom ID = grain id + 1,\n"
-              "    diameter d_p, mass = grain volume) with a Quaternions section (w x y z) for\n"
-              "    'fix q all property/atom d2_quat 4 ghost yes' and 'read_data FILE fix q NULL Quaternions'\n"
-              "    (docs/lammps.md); no shape file.\n"
-              "The grain shape is written beside the output as a Wavefront .obj (in-sphere diameter 1 = 1 length\n"
-              "unit of the export). To see the grains in OVITO: File > Load File (the export), then in the pipeline\n"
-              "open Particle types, select the type (lammps-dump: type 1; extxyz: the shape name), set its shape to\n"
-              "the user-defined mesh (Load shape...) and pick the .obj; keep the per-type radius out of the scaling\n"
-              "(the mesh already has its true size). Orientation then rotates each grain, body frame to lab frame.";
+    const std::string usage = usage_text(app);
     if (!creepkit::app::parse_command_line(argc, argv, app, usage, visible, pos, vm, common, &hidden)) return 0;
     creepkit::app::apply_threads(common.threads);
     if (format != "lammps-dump" && format != "extxyz" && format != "lammps-data")
