@@ -22,6 +22,11 @@
 #include "creepkit/io/packing_file.hpp"
 #include "creepkit/io/trajectory_observer.hpp"
 
+#ifdef CREEPKIT_HAVE_LAMMPS
+#include "creepkit/lammps/lammps_backend.hpp"
+#include "creepkit/lammps/mpi_launch.hpp"
+#endif
+
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
@@ -137,6 +142,8 @@ struct CreepCli {
   bool no_fsync = false;
   bool fixed_cell = false;
   double step_strain = 0.0;
+  std::string backend = "builtin";
+  int ranks = 1;
   po::variables_map vm;
 };
 
@@ -178,7 +185,13 @@ void add_creep_options(po::options_description& desc, CreepCli& c, const std::st
       ("stop-at-step", po::value<std::uint64_t>(&c.stop_at_step)->default_value(0),
        "checkpoint and exit with status 3 once this step is reached (0 = run to the end); --resume continues "
        "bit for bit, and this option is not one the resume compares")  //
-      ("skin", po::value<double>(&c.skin)->default_value(0.0), "neighbour-list skin [d_p]; 0 = the packing's (else 0.3); smaller where the cell needs (said once)");
+      ("skin", po::value<double>(&c.skin)->default_value(0.0), "neighbour-list skin [d_p]; 0 = the packing's (else 0.3); smaller where the cell needs (said once)")  //
+      ("backend", po::value<std::string>(&c.backend)->default_value("builtin"),
+       "engine: builtin | lammps (LAMMPS with creepkit's pair style and fix, MPI; docs/lammps.md). Both write "
+       "the same trajectory; a resume may switch engines")  //
+      ("ranks", po::value<int>(&c.ranks)->default_value(1),
+       "MPI ranks of --backend lammps: N > 1 runs this program again under mpiexec -n N (under your own "
+       "mpirun, omit it or give the rank count)");
 }
 
 // Parses argv into `c`; false after --help or --version (nothing to run).
@@ -206,6 +219,15 @@ void check_creep_options(const CreepCli& c) {
   if (!c.fixed_cell && !c.vm.count("sigma-ext")) throw po::error("--sigma-ext is required (unless --fixed-cell)");
   if (c.fixed_cell && c.sigma_ext != 0.0)
     throw po::error("--sigma-ext must be 0 with --fixed-cell: the applied stress acts only through the cell law");
+  if (c.backend != "builtin" && c.backend != "lammps")
+    throw po::error("--backend '" + c.backend + "': builtin or lammps");
+  if (c.ranks < 1) throw po::error("--ranks must be >= 1");
+  if (c.ranks > 1 && c.backend != "lammps") throw po::error("--ranks needs --backend lammps");
+#ifndef CREEPKIT_HAVE_LAMMPS
+  if (c.backend == "lammps")
+    throw po::error("--backend lammps: this creepkit-creep was built without LAMMPS (sh scripts/install-deps.sh, "
+                    "then rebuild; docs/lammps.md)");
+#endif
 }
 
 // The resolved protocol of the run on `packing` (defaults filled in from the packing and the model).
@@ -303,6 +325,56 @@ int report_end(const std::string& app, const CreepCli& c, const core::CreepResul
   return 0;
 }
 
+// The run of this process with `backend`. The root (the only process, or rank 0 of the LAMMPS backend)
+// writes the trajectory and the checkpoints and reports; another rank only steps, from the same start.
+int run_creep(const std::string& app, CreepCli& c, int argc, char** argv, core::SimulationBackend& backend, bool root) {
+  if (c.ckpt_path.empty()) c.ckpt_path = c.output + ".ckpt";
+  const CheckpointEvery ckpt_every = parse_checkpoint_every(c.ckpt_every_s);
+  const std::vector<double> requested =
+      c.frames_at.empty() ? std::vector<double>{} : app::parse_number_list(c.frames_at, "--frames-at");
+  (void)core::make_integrator(c.integrator);  // an unknown name fails before anything is read or written
+
+  const io::Packing packing = io::read_packing(c.packing_path);
+  double skin = c.skin;
+  if (skin <= 0.0) skin = packing.parameters.contains("skin") ? packing.parameters["skin"].get<double>() : 0.3;
+  const core::CreepProtocol cp = creep_protocol(c, packing, requested, skin);
+  const io::TrajectoryObserver::Config tc = trajectory_config(c, packing, cp, argc, argv);
+  core::CreepStart start;
+  start.packing = packing.state;
+  start.model = packing.model;
+  std::unique_ptr<io::TrajectoryObserver> trajectory;
+  if (root) {
+    trajectory = open_trajectory(c, tc, start);
+  } else if (c.resume) {
+    const io::Checkpoint ck = io::read_checkpoint(c.ckpt_path);
+    start.resume = core::ResumePoint{ck.state, ck.n_frames, ck.n_series};
+  }
+  const bool tty = root && ::isatty(2) && !c.common.quiet;
+  RunControl control(ckpt_every, c.stop_at_step, c.common.quiet || !root, tty);
+  app::SkinNotice skin_notice(app, cp.skin, packing.model.interaction_range());
+  core::Observer* const observers[] = {trajectory.get(), &control, &skin_notice};
+  app::catch_stop_signals();
+  const std::span<core::Observer* const> mine = root ? std::span<core::Observer* const>(observers)
+                                                     : std::span<core::Observer* const>();
+  const core::CreepResult res = backend.creep(cp, start, mine);
+  return root ? report_end(app, c, res, control, tty) : 0;
+}
+
+#ifdef CREEPKIT_HAVE_LAMMPS
+// --backend lammps: relaunched under mpiexec for --ranks N > 1, then one LAMMPS run over the MPI ranks.
+int run_lammps(const std::string& app, CreepCli& c, int argc, char** argv) {
+  if (c.ranks > 1 && !lammps::started_by_mpi_launcher()) lammps::relaunch_under_mpiexec(c.ranks, argc, argv);
+  const lammps::MpiSession mpi(&argc, &argv);
+  if (!c.vm["ranks"].defaulted() && mpi.size() != c.ranks)
+    throw po::error("--ranks " + std::to_string(c.ranks) + ", but this program runs on " + std::to_string(mpi.size()) +
+                    " MPI ranks");
+  if (mpi.rank() == 0 && !c.common.quiet)
+    std::fprintf(stderr, "%s: LAMMPS backend on %d MPI rank%s\n", app.c_str(), mpi.size(), mpi.size() == 1 ? "" : "s");
+  lammps::LammpsBackend backend;
+  return run_creep(app, c, argc, argv, backend, mpi.rank() == 0);
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -312,28 +384,10 @@ int main(int argc, char** argv) {
     if (!parse_creep_command_line(argc, argv, app, c)) return 0;
     app::apply_threads(c.common.threads);
     check_creep_options(c);
-    if (c.ckpt_path.empty()) c.ckpt_path = c.output + ".ckpt";
-    const CheckpointEvery ckpt_every = parse_checkpoint_every(c.ckpt_every_s);
-    const std::vector<double> requested =
-        c.frames_at.empty() ? std::vector<double>{} : app::parse_number_list(c.frames_at, "--frames-at");
-    (void)core::make_integrator(c.integrator);  // an unknown name fails before anything is read or written
-
-    const io::Packing packing = io::read_packing(c.packing_path);
-    double skin = c.skin;
-    if (skin <= 0.0) skin = packing.parameters.contains("skin") ? packing.parameters["skin"].get<double>() : 0.3;
-    const core::CreepProtocol cp = creep_protocol(c, packing, requested, skin);
-    const io::TrajectoryObserver::Config tc = trajectory_config(c, packing, cp, argc, argv);
-    core::CreepStart start;
-    start.packing = packing.state;
-    start.model = packing.model;
-    const std::unique_ptr<io::TrajectoryObserver> trajectory = open_trajectory(c, tc, start);
-    const bool tty = ::isatty(2) && !c.common.quiet;
-    RunControl control(ckpt_every, c.stop_at_step, c.common.quiet, tty);
-    app::SkinNotice skin_notice(app, cp.skin, packing.model.interaction_range());
-    core::Observer* const observers[] = {trajectory.get(), &control, &skin_notice};
-    app::catch_stop_signals();
+#ifdef CREEPKIT_HAVE_LAMMPS
+    if (c.backend == "lammps") return run_lammps(app, c, argc, argv);
+#endif
     core::OverdampedBackend backend;
-    const core::CreepResult res = backend.creep(cp, start, observers);
-    return report_end(app, c, res, control, tty);
+    return run_creep(app, c, argc, argv, backend, true);
   });
 }
