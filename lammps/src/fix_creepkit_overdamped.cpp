@@ -55,7 +55,7 @@ FixCreepkitOverdamped::FixCreepkitOverdamped(LAMMPS_NS::LAMMPS* lmp, int narg, c
   restart_global = 1;
   restart_peratom = 1;
   vector_flag = 1;
-  size_vector = 5;
+  size_vector = 6;
   global_freq = 1;
   extvector = 0;
   maxexchange = kFixOverdampedColumns;
@@ -327,6 +327,7 @@ void FixCreepkitOverdamped::finish_step(const core::Cell& cell) {
 double FixCreepkitOverdamped::compute_vector(int n) {
   if (n == 0) return time_;
   if (n == 1) return static_cast<double>(steps_);
+  if (n == 5) return static_cast<double>(scheme_.stages);
   const core::CellStrain e = core::cell_strain(cell0_, cell_start_);
   if (n == 2) return e.eps_xx;
   if (n == 3) return e.eps_v;

@@ -77,3 +77,68 @@ foreach(_name IN ITEMS no_torque no_quaternions unset_quaternions)
   set_tests_properties(LammpsPairStyle.Refuses_${_name} PROPERTIES LABELS lammps
                        PASS_REGULAR_EXPRESSION "ERROR( on proc [0-9]+)?: pair_style creepkit/overlap: ${_refusal_${_name}}")
 endforeach()
+
+# creepkit-creep --backend lammps against the built-in engine (docs/lammps.md, "The backend"): the jammed
+# N = 512 packing of tests/data/packings (creepkit-jam --n 512 --pressure 1e-4 --seed 5) under
+# σ_ext = 0.1 P, D_c = 0.05, for 50 Heun steps and for 10 RKC2 steps (rkc2:8), by the built-in engine and by
+# LAMMPS on 1 and 2 MPI ranks (--ranks 2 relaunches creepkit-creep under mpiexec); every frame of each
+# LAMMPS trajectory equals the built-in one to 1e-9 relative (compare_trajectories.cpp says relative to
+# what). One 2-rank Heun run stops at step 25 and resumes from its checkpoint.
+add_executable(creepkit_lammps_compare_trajectories compare_trajectories.cpp)
+target_link_libraries(creepkit_lammps_compare_trajectories PRIVATE creepkit::io creepkit_warnings)
+set(_backend_packing ${PROJECT_SOURCE_DIR}/tests/data/packings/oct_n512_p1e-4_s5.h5)
+set(_heun_args --sigma-ext 1e-5 --D-c 0.05 --dt 0.2 --duration 10 --frames-every 2 --frames-per-decade 0
+               --observables-every 1)
+set(_rkc_args --sigma-ext 1e-5 --D-c 0.05 --integrator rkc2:8 --dt 4 --duration 40 --frames-every 8
+              --frames-per-decade 0 --observables-every 4)
+set(CREEPKIT_BACKEND_TOLERANCE 1e-9)
+foreach(_scheme heun rkc)
+  set(_ref ${_work}/backend_${_scheme}_builtin.h5)
+  add_test(NAME LammpsBackend.BuiltinReference_${_scheme}
+           COMMAND ${CMAKE_COMMAND} -DOUT=${_ref} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_creep.cmake --
+                   $<TARGET_FILE:creepkit-creep> ${_backend_packing} -o ${_ref} ${_${_scheme}_args} -q)
+  set_tests_properties(LammpsBackend.BuiltinReference_${_scheme} PROPERTIES FIXTURES_SETUP backend_${_scheme}_ref
+                       LABELS lammps ENVIRONMENT "OMP_NUM_THREADS=1")
+  foreach(_np 1 2)
+    set(_out ${_work}/backend_${_scheme}_np${_np}.h5)
+    add_test(NAME LammpsBackend.Runs_${_scheme}_np${_np}
+             COMMAND ${CMAKE_COMMAND} -DOUT=${_out} "-DEXPECT=LAMMPS backend on ${_np} MPI rank" -P
+                     ${CMAKE_CURRENT_SOURCE_DIR}/run_creep.cmake -- $<TARGET_FILE:creepkit-creep> ${_backend_packing}
+                     -o ${_out} ${_${_scheme}_args} --backend lammps --ranks ${_np})
+    set_tests_properties(LammpsBackend.Runs_${_scheme}_np${_np} PROPERTIES FIXTURES_SETUP backend_${_scheme}_np${_np}
+                         LABELS lammps PROCESSORS ${_np} ENVIRONMENT "OMP_NUM_THREADS=1")
+    add_test(NAME LammpsBackend.EqualsTheBuiltinEngine_${_scheme}_np${_np}
+             COMMAND creepkit_lammps_compare_trajectories ${_ref} ${_out} ${CREEPKIT_BACKEND_TOLERANCE})
+    set_tests_properties(LammpsBackend.EqualsTheBuiltinEngine_${_scheme}_np${_np} PROPERTIES
+                         FIXTURES_REQUIRED "backend_${_scheme}_ref;backend_${_scheme}_np${_np}" LABELS lammps)
+  endforeach()
+endforeach()
+
+set(_out ${_work}/backend_heun_np2_resumed.h5)
+add_test(NAME LammpsBackend.StopsAtStep25_heun_np2
+         COMMAND ${CMAKE_COMMAND} -DOUT=${_out} -DEXIT=3 "-DEXPECT=stopped at step 25" -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/run_creep.cmake --
+                 $<TARGET_FILE:creepkit-creep> ${_backend_packing} -o ${_out} ${_heun_args} --backend lammps --ranks 2
+                 --stop-at-step 25)
+set_tests_properties(LammpsBackend.StopsAtStep25_heun_np2 PROPERTIES FIXTURES_SETUP backend_stopped LABELS lammps
+                     PROCESSORS 2 ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME LammpsBackend.Resumes_heun_np2
+         COMMAND ${CMAKE_COMMAND} -DOUT=${_out} -DRESUME=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_creep.cmake --
+                 $<TARGET_FILE:creepkit-creep> ${_backend_packing} -o ${_out} ${_heun_args} --backend lammps --ranks 2
+                 --resume)
+set_tests_properties(LammpsBackend.Resumes_heun_np2 PROPERTIES FIXTURES_REQUIRED backend_stopped
+                     FIXTURES_SETUP backend_resumed LABELS lammps PROCESSORS 2 ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME LammpsBackend.ResumedRunEqualsTheBuiltinEngine_heun_np2
+         COMMAND creepkit_lammps_compare_trajectories ${_work}/backend_heun_builtin.h5 ${_out} ${CREEPKIT_BACKEND_TOLERANCE})
+set_tests_properties(LammpsBackend.ResumedRunEqualsTheBuiltinEngine_heun_np2 PROPERTIES
+                     FIXTURES_REQUIRED "backend_heun_ref;backend_resumed" LABELS lammps)
+
+# What --backend and --ranks refuse.
+add_test(NAME LammpsBackend.RefusesAnUnknownBackend COMMAND creepkit-creep ${_backend_packing} -o ${_work}/never.h5
+                                                            --sigma-ext 1e-5 --duration 1 --backend gromacs)
+set_tests_properties(LammpsBackend.RefusesAnUnknownBackend PROPERTIES LABELS lammps
+                     PASS_REGULAR_EXPRESSION "--backend 'gromacs': builtin or lammps")
+add_test(NAME LammpsBackend.RefusesRanksWithoutLammps COMMAND creepkit-creep ${_backend_packing} -o ${_work}/never.h5
+                                                              --sigma-ext 1e-5 --duration 1 --ranks 2)
+set_tests_properties(LammpsBackend.RefusesRanksWithoutLammps PROPERTIES LABELS lammps
+                     PASS_REGULAR_EXPRESSION "--ranks needs --backend lammps")

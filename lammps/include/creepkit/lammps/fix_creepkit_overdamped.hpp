@@ -25,8 +25,9 @@
 // evaluation needs, so at a step boundary it is X_{n+1}; the forces then in atom->f belong to the last
 // stage. Velocities are not used. LAMMPS' own `timestep` plays no role.
 //
-// Output (compute_vector, f_ID[1..5]): t [t_0], creep steps done, ε_xx, ε_v and γ = sqrt((3/2) e:e) of the
-// Green–Lagrange strain against the cell at the first setup (core::cell_strain). Restart files carry the
+// Output (compute_vector, f_ID[1..6]): t [t_0], creep steps done, ε_xx, ε_v and γ = sqrt((3/2) e:e) of the
+// Green–Lagrange strain against the cell at the first setup (core::cell_strain), and S (timesteps per
+// creep step, for `run $(N*f_ID[6])`). Restart files carry the
 // whole state (global and per atom), so `read_restart` + the same fix command continues the run exactly
 // where it was, inside a step too.
 // Errors: a non-finite force, torque or stress stops the run with the atom's ID and the step; a cell
