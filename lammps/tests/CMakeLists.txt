@@ -142,3 +142,14 @@ add_test(NAME LammpsBackend.RefusesRanksWithoutLammps COMMAND creepkit-creep ${_
                                                               --sigma-ext 1e-5 --duration 1 --ranks 2)
 set_tests_properties(LammpsBackend.RefusesRanksWithoutLammps PROPERTIES LABELS lammps
                      PASS_REGULAR_EXPRESSION "--ranks needs --backend lammps")
+
+# examples/lammps/in.creep runs under creepkit-lmp, and a run stopped by write_restart and continued by
+# in.creep.continue (read on another rank count) ends where the uninterrupted run ends (restart_continues.cmake).
+add_test(NAME LammpsExamples.CreepDeckContinuesFromItsRestartFile
+         COMMAND ${CMAKE_COMMAND} -DLMP=$<TARGET_FILE:creepkit-lmp>
+                 "-DMPIEXEC=${MPIEXEC_EXECUTABLE};${MPIEXEC_NUMPROC_FLAG};2;${CREEPKIT_MPIEXEC_FLAGS}"
+                 -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples/lammps -DDATA=${_data} -DWORK=${_work} -DSTEPS=50
+                 "-DVARS=-var;pressure;1e-3;-var;sigma;4e-6;-var;integrator;rkc2:4;-var;dt;0.2;-var;every;10"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/restart_continues.cmake)
+set_tests_properties(LammpsExamples.CreepDeckContinuesFromItsRestartFile PROPERTIES FIXTURES_REQUIRED lammps_data
+                     LABELS lammps PROCESSORS 2 ENVIRONMENT "OMP_NUM_THREADS=1")
