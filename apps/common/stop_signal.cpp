@@ -29,6 +29,13 @@ void stop_with_parent() {
 
 }  // namespace
 
+void relay_stop_with_parent() {
+  const char* v = std::getenv(kParentEnv);
+  if (v == nullptr || *v == '\0') return;
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  ::setenv(kParentEnv, std::to_string(::getpid()).c_str(), 1);
+}
+
 void catch_stop_signals() {
   std::signal(SIGINT, record_stop_signal);
   std::signal(SIGTERM, record_stop_signal);

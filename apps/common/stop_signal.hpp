@@ -10,6 +10,12 @@ inline constexpr const char* kParentEnv = "CREEPKIT_STOP_WITH_PARENT";
 /// for SIGTERM when that parent dies (prctl PR_SET_PDEATHSIG), so a killed study leaves no orphan writing.
 void catch_stop_signals();
 
+/// For a process about to exec a launcher (mpiexec) whose children do the work: where kParentEnv names
+/// this process's parent, asks for SIGTERM when that parent dies (kept across exec; the launcher forwards
+/// it to its children) and names this process in kParentEnv instead, the pid the launcher keeps and the
+/// children's parent. So a killed study still stops every rank with a checkpoint.
+void relay_stop_with_parent();
+
 /// The last SIGINT/SIGTERM received, or 0.
 int stop_signal();
 

@@ -363,7 +363,10 @@ int run_creep(const std::string& app, CreepCli& c, int argc, char** argv, core::
 #ifdef CREEPKIT_HAVE_LAMMPS
 // --backend lammps: relaunched under mpiexec for --ranks N > 1, then one LAMMPS run over the MPI ranks.
 int run_lammps(const std::string& app, CreepCli& c, int argc, char** argv) {
-  if (c.ranks > 1 && !lammps::started_by_mpi_launcher()) lammps::relaunch_under_mpiexec(c.ranks, argc, argv);
+  if (c.ranks > 1 && !lammps::started_by_mpi_launcher()) {
+    app::relay_stop_with_parent();
+    lammps::relaunch_under_mpiexec(c.ranks, argc, argv);
+  }
   const lammps::MpiSession mpi(&argc, &argv);
   if (!c.vm["ranks"].defaulted() && mpi.size() != c.ranks)
     throw po::error("--ranks " + std::to_string(c.ranks) + ", but this program runs on " + std::to_string(mpi.size()) +

@@ -70,6 +70,8 @@ struct GroupConfig {
   std::string mode = "B";               ///< creepkit-creep --mode
   double dt = 0.0;                      ///< [t_0]; 0 = creepkit-creep's default
   std::string integrator;               ///< creepkit-creep --integrator NAME (empty = not passed)
+  std::string backend = "builtin";      ///< creepkit-creep --backend (builtin | lammps)
+  int ranks = 1;                        ///< creepkit-creep --ranks (MPI ranks of the LAMMPS backend)
   double analysis_t_a = 2.0;            ///< [τ_1]
   std::vector<double> analysis_t_b;     ///< [τ_1]; empty = the frames_at after analysis_t_a
   bool dt_check = false;                ///< a run at dt/2 (docs/model.md §5.3)
@@ -307,6 +309,10 @@ inline void parse_group_runs(Section& s, GroupConfig& g) {
   if (g.mode != "A" && g.mode != "B") s.fail("mode", g.mode, "expected A | B | lattice-drag | cartesian-drag");
   g.dt = s.number("dt", 0.0, 0.0, kInf, "t_0");
   g.integrator = s.text("integrator", "");
+  g.backend = s.text("backend", "builtin");
+  if (g.backend != "builtin" && g.backend != "lammps") s.fail("backend", g.backend, "expected builtin | lammps");
+  g.ranks = static_cast<int>(s.integer("ranks", 1, 1, 100000));
+  if (g.ranks > 1 && g.backend != "lammps") s.fail("ranks", std::to_string(g.ranks), "needs backend = lammps");
   g.analysis_t_a = s.number("analysis_t_a", g.analysis_t_a, 0.0, kInf, "tau_1");
   g.analysis_t_b = s.numbers("analysis_t_b", 0.0, kInf, "tau_1", true);
   g.dt_check = s.boolean("dt_check", false);
@@ -372,7 +378,7 @@ inline GroupConfig parse_group(Section& s, const std::string& name, const std::f
   g.fit_args = split_words(s.text("fit_args", ""));
   s.reject_unknown({"stage", "shape", "n", "pressure", "packings", "seeds", "sigma_ext", "control", "pilot_sigma_ext",
                     "pilot_duration", "tau1", "duration", "frames_at", "frames_from", "frames_per_decade",
-                    "uniform_every", "uniform_until", "observables_every", "max_steps_per_tau1", "D_c", "mode", "dt", "integrator",
+                    "uniform_every", "uniform_until", "observables_every", "max_steps_per_tau1", "D_c", "mode", "dt", "integrator", "backend", "ranks",
                     "analysis_t_a", "analysis_t_b", "dt_check", "dt_check_duration", "dt_check_sigma_ext",
                     "sensitivity", "sensitivity_duration", "sensitivity_sigma_ext", "jam_args", "creep_args",
                     "analyze_log_args", "analyze_uniform_args", "analyze_intervals_args", "fit_args"});

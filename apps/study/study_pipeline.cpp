@@ -367,6 +367,7 @@ std::optional<Command> Study::creep_command(const GroupPlan& g, const RunPlan& r
     }
   }
   if (!gc.integrator.empty()) c.argv.insert(c.argv.end(), {"--integrator", gc.integrator});
+  if (gc.backend != "builtin") c.argv.insert(c.argv.end(), {"--backend", gc.backend, "--ranks", std::to_string(gc.ranks)});
   c.argv.insert(c.argv.end(), {"--threads", std::to_string(opt_.threads)});
   c.argv.insert(c.argv.end(), gc.creep_args.begin(), gc.creep_args.end());
   const std::string id = gc.name + "." + r.name + ".creep";

@@ -153,3 +153,15 @@ add_test(NAME LammpsExamples.CreepDeckContinuesFromItsRestartFile
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/restart_continues.cmake)
 set_tests_properties(LammpsExamples.CreepDeckContinuesFromItsRestartFile PROPERTIES FIXTURES_REQUIRED lammps_data
                      LABELS lammps PROCESSORS 2 ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# creepkit-study with `backend = lammps` and `ranks = 2`: a small group runs to its fit, every creep run
+# through the LAMMPS backend on 2 MPI ranks (relaunched under mpiexec from the study's process pool).
+set(_study_ini ${_work}/study_lammps.ini)
+file(WRITE ${_study_ini} "[g]\npressure = 1e-3\npackings = ${PROJECT_SOURCE_DIR}/tests/data/packings/oct_n64_p1e-3_s3.h5\n"
+                         "sigma_ext = 4e-5\ntau1 = 100\nduration = 2\nbackend = lammps\nranks = 2\n")
+add_test(NAME LammpsStudy.GroupWithTheLammpsBackendRunsToItsFit
+         COMMAND ${CMAKE_COMMAND} -DOUT=${_work}/study_lammps_out "-DEXPECT=done   g fit" -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/run_creep.cmake -- $<TARGET_FILE:creepkit-study> ${_study_ini}
+                 -o ${_work}/study_lammps_out --bin-dir ${PROJECT_BINARY_DIR}/bin)
+set_tests_properties(LammpsStudy.GroupWithTheLammpsBackendRunsToItsFit PROPERTIES LABELS lammps PROCESSORS 2
+                     ENVIRONMENT "OMP_NUM_THREADS=1")

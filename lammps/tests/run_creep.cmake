@@ -1,4 +1,4 @@
-# One creepkit-creep run of a backend test: removes the trajectory and checkpoint of an earlier run (unless
+# One creepkit-creep (or creepkit-study) run of a backend test: removes the output of an earlier run (unless
 # RESUME is set), runs the command given after "--", and fails unless its exit status is EXIT (default 0)
 # and, with EXPECT, its output matches that regular expression.
 #   cmake -DOUT=TRAJ.h5 [-DEXIT=N] [-DRESUME=1] [-DEXPECT=REGEX] -P run_creep.cmake -- COMMAND ARGS...
@@ -19,7 +19,7 @@ if(NOT DEFINED EXIT)
   set(EXIT 0)
 endif()
 if(NOT RESUME)
-  file(REMOVE ${OUT} ${OUT}.ckpt)
+  file(REMOVE_RECURSE ${OUT} ${OUT}.ckpt)
 endif()
 execute_process(COMMAND ${COMMAND} RESULT_VARIABLE _rc OUTPUT_VARIABLE _out ERROR_VARIABLE _err)
 message("${_out}${_err}")

@@ -109,6 +109,20 @@ TEST(StudyConfig, LongDissipationModeNamesBecomeTheirLetters) {
   EXPECT_EQ(study::parse_study_config(write_file(d / "c.ini", group_text("mode = A\n"))).groups[0].mode, "A");
 }
 
+TEST(StudyConfig, BackendAndRanksArePerGroupAndRanksNeedTheLammpsBackend) {
+  const fs::path d = creepkit::test::fresh_dir("study", "backend");
+  const auto g0 = study::parse_study_config(write_file(d / "a.ini", group_text(""))).groups[0];
+  EXPECT_EQ(g0.backend, "builtin");
+  EXPECT_EQ(g0.ranks, 1);
+  const auto g1 = study::parse_study_config(write_file(d / "b.ini", group_text("backend = lammps\nranks = 4\n"))).groups[0];
+  EXPECT_EQ(g1.backend, "lammps");
+  EXPECT_EQ(g1.ranks, 4);
+  EXPECT_THAT(error_of(write_file(d / "c.ini", group_text("backend = gromacs\n"))),
+              HasSubstr("[g1] backend = gromacs: expected builtin | lammps"));
+  EXPECT_THAT(error_of(write_file(d / "e.ini", group_text("ranks = 2\n"))), HasSubstr("[g1] ranks = 2: needs backend = lammps"));
+  EXPECT_THAT(error_of(write_file(d / "f.ini", group_text("backend = lammps\nranks = 0\n"))), HasSubstr("[g1] ranks = 0"));
+}
+
 TEST(StudyConfig, ErrorsNameTheFileSectionKeyAndAllowedRange) {
   const fs::path d = creepkit::test::fresh_dir("study", "errors");
   const fs::path a = write_file(d / "a.ini", group_text("durration = 5\n"));
