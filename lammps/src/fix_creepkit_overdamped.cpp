@@ -334,8 +334,11 @@ double FixCreepkitOverdamped::compute_vector(int n) {
   return e.gamma;
 }
 
-void FixCreepkitOverdamped::gather_state(core::State& out) {
+void FixCreepkitOverdamped::gather_state(core::State& out, bool root_only) {
   if (stage_ != 0) fail("the state is read between creep steps only (run a multiple of the stages)");
+  out.cell = cell0_;
+  out.step = static_cast<std::uint64_t>(steps_);
+  out.time = time_;
   constexpr int kRecord = 12;  // tag, type, s (3), s_u (3), q (4)
   const int nlocal = atom->nlocal;
   std::vector<double> mine(static_cast<std::size_t>(nlocal) * kRecord);
@@ -345,16 +348,26 @@ void FixCreepkitOverdamped::gather_state(core::State& out) {
     r[1] = static_cast<double>(atom->type[i]);
     std::memcpy(r + 2, state_[i], sizeof(double) * 10);
   }
-  int nprocs = 0;
+  int nprocs = 0, me = 0;
   MPI_Comm_size(world, &nprocs);
+  MPI_Comm_rank(world, &me);
   std::vector<int> counts(static_cast<std::size_t>(nprocs)), offsets(static_cast<std::size_t>(nprocs));
   const int my_count = nlocal * kRecord;
   MPI_Allgather(&my_count, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
   int total = 0;
   for (int p = 0; p < nprocs; ++p) offsets[static_cast<std::size_t>(p)] = total, total += counts[static_cast<std::size_t>(p)];
-  std::vector<double> all(static_cast<std::size_t>(total));
-  MPI_Allgatherv(mine.data(), my_count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, world);
-  const auto n = static_cast<std::size_t>(total / kRecord);
+  const bool receive = !root_only || me == 0;
+  std::vector<double> all(receive ? static_cast<std::size_t>(total) : 0);
+  if (root_only)
+    MPI_Gatherv(mine.data(), my_count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, world);
+  else
+    MPI_Allgatherv(mine.data(), my_count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, world);
+  if (receive) unpack_grains(all, out);
+}
+
+void FixCreepkitOverdamped::unpack_grains(const std::vector<double>& all, core::State& out) {
+  constexpr int kRecord = 12;
+  const auto n = all.size() / kRecord;
   if (n != static_cast<std::size_t>(atom->natoms)) fail("gathered " + std::to_string(n) + " atoms of " + std::to_string(atom->natoms));
   out.s.assign(n, Eigen::Vector3d::Zero());
   out.s_unwrapped.assign(n, Eigen::Vector3d::Zero());
@@ -370,9 +383,6 @@ void FixCreepkitOverdamped::gather_state(core::State& out) {
     out.s_unwrapped[g] = vec(r + 5);
     out.q[g] = quat(r + 8);
   }
-  out.cell = cell0_;
-  out.step = static_cast<std::uint64_t>(steps_);
-  out.time = time_;
 }
 
 void FixCreepkitOverdamped::scatter_state(const core::State& state) {

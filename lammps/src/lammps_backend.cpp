@@ -75,7 +75,7 @@ class LammpsStepper final : public core::CreepStepper {
 
   void sync(core::State& x) override {
     if (!stale_) return;
-    fix_->gather_state(x);
+    fix_->gather_state(x, /*root_only=*/true);  // the observers, and so the evaluations, are rank 0's
     stale_ = false;
   }
 
@@ -181,7 +181,7 @@ core::CreepResult LammpsBackend::creep(const core::CreepProtocol& p, const core:
   const core::Cell h0 = x.cell;
   x = core::step_strain_xx(x, p.step_strain_xx);
   core::OverdampedSystem system(start.model, p.overdamped_params(), p.skin);
-  system.evaluate(x);  // fails here, before any output, if the packing cannot be evaluated
+  if (!observers.empty()) system.evaluate(x);  // fails here, before any output, if the packing cannot be evaluated
   LammpsStepper stepper(p, start.model, options_);
   return core::run_creep_loop(p, start, std::move(x), h0, system, stepper, observers);
 }

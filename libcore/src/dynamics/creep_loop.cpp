@@ -130,8 +130,11 @@ CreepResult run_creep_loop(const CreepProtocol& p, const CreepStart& start, Stat
 
   auto macro = [&](const Evaluation& ev, double z) { return creep_macro(ev, z, x, h0, op); };
   FrameSample fs;  // reused (its vectors keep their capacity)
+  // A process without observers (the other MPI ranks of a parallel stepper) evaluates nothing.
+  const bool observed = !observers.empty();
   auto emit_frame = [&](std::uint8_t kind) {
     stepper.sync(x);
+    if (!observed) return;
     const EvaluationOptions eo;
     const Evaluation& ev = system.evaluate(x, eo);
     fs.contacts = contact_statistics(ev);
@@ -149,13 +152,14 @@ CreepResult run_creep_loop(const CreepProtocol& p, const CreepStart& start, Stat
   };
   auto emit_sample = [&]() {
     stepper.sync(x);
+    ++n_series;
+    if (!observed) return;
     EvaluationOptions eo;
     eo.collect_contacts = false;
     eo.classify_contacts = false;
     const Evaluation& ev = system.evaluate(x, eo);
     const MacroSample m = macro(ev, ev.contacts_per_grain());
     for (Observer* o : observers) o->on_sample(m);
-    ++n_series;
   };
   ResumePoint point;
   auto checkpoint = [&](bool final) {
@@ -166,7 +170,7 @@ CreepResult run_creep_loop(const CreepProtocol& p, const CreepStart& start, Stat
     CheckpointInfo ci;
     ci.point = &point;
     ci.final = final;
-    ci.skin = system.verlet_list().skin_for(x.cell).skin;
+    ci.skin = observed ? system.verlet_list().skin_for(x.cell).skin : 0.0;
     for (Observer* o : observers) o->on_checkpoint(ci);
   };
   auto finish = [&](bool completed) {

@@ -47,6 +47,7 @@
 #include <Eigen/Core>
 
 #include <string>
+#include <vector>
 
 namespace creepkit::lammps {
 
@@ -89,8 +90,9 @@ class FixCreepkitOverdamped : public LAMMPS_NS::Fix {
   void set_time(double t) { time_ = t; }
   /// True between steps (the configuration LAMMPS holds is X_n). Local.
   bool at_step_boundary() const { return stage_ == 0; }
-  /// The state at the last step boundary, every grain (ordered by atom ID − 1), on every rank.
-  void gather_state(core::State& out);
+  /// The state at the last step boundary: cell, step and time on every rank; every grain (ordered by atom
+  /// ID − 1) on every rank, or with root_only on rank 0 alone (the grains of `out` elsewhere untouched).
+  void gather_state(core::State& out, bool root_only = false);
   /// Replaces the state (at a step boundary) by `state`, grain i = atom ID i + 1, and writes it into
   /// LAMMPS; `state.cell` must be in creepkit's frame.
   void scatter_state(const core::State& state);
@@ -100,6 +102,7 @@ class FixCreepkitOverdamped : public LAMMPS_NS::Fix {
 
  private:
   void parse(int narg, char** arg);
+  void unpack_grains(const std::vector<double>& all, core::State& out);
   void take_state_from_lammps();
   Eigen::Matrix3d cell_rate();
   void advance_stage(const Eigen::Matrix3d& g_dot);

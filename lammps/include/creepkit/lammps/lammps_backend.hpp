@@ -9,16 +9,18 @@
 // How a run goes: LAMMPS gets the start state (units lj, atom_style sphere, a triclinic box in the
 // triangular gauge of the cell, one atom type per species, d2_quat orientations); then each batch of at
 // most `max_batch_steps` creep steps is one `run` of (steps × stages) LAMMPS timesteps. At each frame,
-// sample and checkpoint the state is gathered on every rank (fix creepkit/overdamped::gather_state) and
-// the frame's contacts, forces and stress are evaluated by the built-in kernel on it (the same contact
-// law, so the stored observables are the engine's own).
+// sample and checkpoint the state is gathered on rank 0 (fix creepkit/overdamped::gather_state) and the
+// frame's contacts, forces and stress are evaluated there by the built-in kernel (the same contact law,
+// so the stored observables are the engine's own). Rank 0 therefore holds the whole state and one
+// evaluation's memory; the other ranks hold their LAMMPS share and the start state.
 // Agreement with the built-in engine: the same steps (stage_scheme.hpp) on the same state, differing by
 // the order of floating-point sums: round-off (measured in docs/lammps.md).
 // Resume: from a checkpoint's ResumePoint, the exact state at a step boundary; LAMMPS then starts afresh
 // from it (new neighbour lists), so a resumed run agrees with the uninterrupted one to round-off, not bit
 // for bit, and likewise across rank counts. Jamming is not offered (jam() throws).
-// MPI: every rank calls creep() with the same arguments; only the observers of the rank that passes them
-// (rank 0 in creepkit-creep) act, and their Action is broadcast from rank 0.
+// MPI: every rank calls creep() with the same arguments; rank 0 passes the observers, the others none
+// (they then evaluate nothing, and the state they return holds the cell, step and time only); the
+// observers' Action is broadcast from rank 0.
 #include "creepkit/core/dynamics/backend.hpp"
 
 #include <cstdint>

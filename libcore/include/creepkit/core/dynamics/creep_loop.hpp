@@ -11,7 +11,9 @@
 // skipped, and on landing the clock is set to the event time exactly. A CreepStepper takes these steps.
 //
 // Frames and samples are evaluated by `system` (the built-in evaluation of the contact law) on the state
-// the stepper makes current (CreepStepper::sync), so every backend writes the same observables.
+// the stepper makes current (CreepStepper::sync), so every backend writes the same observables. With no
+// observers (the other ranks of a parallel stepper) nothing is evaluated; the syncs, the clock, the
+// counters and agree() run all the same, so every process takes the same steps.
 // Determinism: the loop adds no arithmetic of its own beyond the clock rule above; what it emits is a
 // function of the states the stepper produces.
 #include "creepkit/core/dynamics/backend.hpp"
