@@ -46,6 +46,9 @@ endif()
 add_executable(creepkit-lmp app/main.cpp)
 target_link_libraries(creepkit-lmp PRIVATE creepkit_lammps creepkit_warnings)
 set_target_properties(creepkit-lmp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+if(CREEPKIT_INSTALL)
+  install(TARGETS creepkit-lmp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
 if(CREEPKIT_BUILD_TESTS AND CREEPKIT_BUILD_APPS)  # the tests run creepkit-export
   add_subdirectory(tests)
