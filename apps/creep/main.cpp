@@ -188,7 +188,7 @@ void add_creep_options(po::options_description& desc, CreepCli& c, const std::st
       ("skin", po::value<double>(&c.skin)->default_value(0.0), "neighbour-list skin [d_p]; 0 = the packing's (else 0.3); smaller where the cell needs (said once)")  //
       ("backend", po::value<std::string>(&c.backend)->default_value("builtin"),
        "engine: builtin | lammps (LAMMPS with creepkit's pair style and fix, MPI; docs/lammps.md). Both write "
-       "the same trajectory; a resume may switch engines")  //
+       "the same trajectory; a resume may switch engines. LAMMPS logs to OUTPUT.lammps.log")  //
       ("ranks", po::value<int>(&c.ranks)->default_value(1),
        "MPI ranks of --backend lammps: N > 1 runs this program again under mpiexec -n N (under your own "
        "mpirun, omit it or give the rank count)");
@@ -373,7 +373,9 @@ int run_lammps(const std::string& app, CreepCli& c, int argc, char** argv) {
                     " MPI ranks");
   if (mpi.rank() == 0 && !c.common.quiet)
     std::fprintf(stderr, "%s: LAMMPS backend on %d MPI rank%s\n", app.c_str(), mpi.size(), mpi.size() == 1 ? "" : "s");
-  lammps::LammpsBackend backend;
+  lammps::LammpsBackendOptions options;
+  options.log_file = c.output + ".lammps.log";  // written by rank 0
+  lammps::LammpsBackend backend(options);
   return run_creep(app, c, argc, argv, backend, mpi.rank() == 0);
 }
 #endif

@@ -12,7 +12,11 @@
 
 #include <Eigen/Geometry>
 
+#include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -21,6 +25,24 @@
 namespace creepkit::lammps {
 
 namespace {
+
+// LAMMPS (Debian's build, without LAMMPS_EXCEPTIONS) ends the process with exit(1) after an ERROR, writing
+// the message to its screen and log only. Its screen is off here, so while a LAMMPS command runs an exit
+// handler copies the log's ERROR line to stderr, and the user sees why the run stopped.
+std::string g_lammps_log;           // the log LAMMPS writes (rank 0)
+std::atomic<bool> g_in_lammps{false};
+
+void report_lammps_error() {
+  if (!g_in_lammps.load() || g_lammps_log.empty()) return;
+  std::ifstream in(g_lammps_log);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("ERROR", 0) == 0) {
+      std::fprintf(stderr, "creepkit-creep: LAMMPS stopped: %s (log %s)\n", line.c_str(), g_lammps_log.c_str());
+      return;
+    }
+  std::fprintf(stderr, "creepkit-creep: LAMMPS stopped (log %s)\n", g_lammps_log.c_str());
+}
 
 std::string shortest(double x) { return core::format_shortest(x); }
 
@@ -45,6 +67,11 @@ class LammpsStepper final : public core::CreepStepper {
   void begin(const core::State& x) override {
     std::vector<std::string> args = {"creepkit", "-screen", "none", "-nocite", "-log",
                                      options_.log_file.empty() ? "none" : options_.log_file};
+    if (!options_.log_file.empty()) {
+      g_lammps_log = options_.log_file;
+      static const bool registered = std::atexit(report_lammps_error) == 0;
+      (void)registered;
+    }
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     lmp_ = new LAMMPS_NS::LAMMPS(static_cast<int>(argv.size()), argv.data(), MPI_COMM_WORLD);
@@ -87,11 +114,14 @@ class LammpsStepper final : public core::CreepStepper {
 
  private:
   void command(const std::string& line) {
+    g_in_lammps = true;
     try {
       lmp_->input->one(line);
     } catch (const std::exception& e) {
+      g_in_lammps = false;
       throw std::runtime_error(std::string("LAMMPS: ") + e.what() + " (command: " + line + ")");
     }
+    g_in_lammps = false;
   }
   void create_system(const core::State& x);
   void create_atoms(const core::State& x, const core::Cell& tri);

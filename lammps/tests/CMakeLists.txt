@@ -165,3 +165,42 @@ add_test(NAME LammpsStudy.GroupWithTheLammpsBackendRunsToItsFit
                  -o ${_work}/study_lammps_out --bin-dir ${PROJECT_BINARY_DIR}/bin)
 set_tests_properties(LammpsStudy.GroupWithTheLammpsBackendRunsToItsFit PROPERTIES LABELS lammps PROCESSORS 2
                      ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# A LAMMPS error inside --backend lammps reaches stderr (LAMMPS' screen is off; its log is TRAJ.lammps.log):
+# a time step far past the stability bound makes the first cell update fail.
+set(_out ${_work}/backend_unstable.h5)
+add_test(NAME LammpsBackend.LammpsErrorsReachStderr
+         COMMAND ${CMAKE_COMMAND} -DOUT=${_out} -DEXIT=1
+                 "-DEXPECT=LAMMPS stopped: ERROR: fix creepkit/overdamped: creep step 1 [^\n]*cell update failed" -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/run_creep.cmake -- $<TARGET_FILE:creepkit-creep> ${_packing} -o ${_out}
+                 --sigma-ext 4e-6 --duration 1e6 --dt 1e5 --integrator rkc2:2 --backend lammps)
+set_tests_properties(LammpsBackend.LammpsErrorsReachStderr PROPERTIES LABELS lammps ENVIRONMENT "OMP_NUM_THREADS=1")
+
+# What fix creepkit/overdamped refuses, each with its message (fix_refusals.in).
+set(_fix_refusals
+    "no_pressure|all|sigma_ext 1e-5|needs 'pressure P'"
+    "unknown_keyword|all|pressure 1e-3 gamma 2|unknown keyword 'gamma'"
+    "group_not_all|half|pressure 1e-3|acts on group all only"
+    "negative_dt|all|pressure 1e-3 dt -1|dt = -1 must be finite and > 0"
+    "unknown_integrator|all|pressure 1e-3 integrator rk4|unknown integrator"
+    "one_stage|all|pressure 1e-3 integrator rkc2:1|stages = 1 must be in \\[2, 200\\]"
+    "fixed_cell_with_load|all|pressure 1e-3 fixed_cell yes sigma_ext 1e-5|must be 0 with a fixed cell"
+    "zero_dc|all|pressure 1e-3 D_c 0|D_c = 0 must be finite and > 0"
+    "unknown_mode|all|pressure 1e-3 mode C|dissipation mode 'C'")
+foreach(_case IN LISTS _fix_refusals)
+  string(REPLACE "|" ";" _f "${_case}")
+  list(GET _f 0 _name)
+  list(GET _f 1 _group)
+  list(GET _f 2 _args)
+  list(GET _f 3 _message)
+  add_test(NAME LammpsFix.Refuses_${_name}
+           COMMAND creepkit-lmp -in ${CMAKE_CURRENT_SOURCE_DIR}/fix_refusals.in -log none -var data ${_data}
+                   -var group ${_group} -var args ${_args})
+  set_tests_properties(LammpsFix.Refuses_${_name} PROPERTIES FIXTURES_REQUIRED lammps_data LABELS lammps
+                       PASS_REGULAR_EXPRESSION "ERROR: fix creepkit/overdamped: [^\n]*${_message}")
+endforeach()
+add_test(NAME LammpsFix.Refuses_orthogonal_box
+         COMMAND creepkit-lmp -in ${CMAKE_CURRENT_SOURCE_DIR}/fix_refusals.in -log none -var data ${_data}
+                 -var group all -var args "pressure 1e-3" -var orthogonal yes)
+set_tests_properties(LammpsFix.Refuses_orthogonal_box PROPERTIES FIXTURES_REQUIRED lammps_data LABELS lammps
+                     PASS_REGULAR_EXPRESSION "ERROR: fix creepkit/overdamped: needs a triclinic box")

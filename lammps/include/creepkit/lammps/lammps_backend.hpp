@@ -31,7 +31,9 @@ namespace creepkit::lammps {
 struct LammpsBackendOptions {
   bool newton_pair = true;               ///< LAMMPS' newton_pair (both give the same forces to round-off)
   std::uint64_t max_batch_steps = 50;    ///< creep steps per LAMMPS `run` (progress and signals between)
-  std::string log_file;                  ///< LAMMPS' log (empty: none); its screen output is off
+  /// LAMMPS' log (empty: none); its screen output is off. When LAMMPS stops the process after an ERROR
+  /// (it calls exit(1)), that line of the log is copied to stderr.
+  std::string log_file;
 };
 
 class LammpsBackend final : public core::SimulationBackend {
