@@ -4,6 +4,8 @@
 #include "h5_vlen_check.hpp"
 #include "path_exists.hpp"
 
+#include "creepkit/core/excerpt.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstring>
