@@ -80,7 +80,7 @@ endforeach()
 
 # creepkit-creep --backend lammps against the built-in engine (docs/lammps.md, "The backend"): the jammed
 # N = 512 packing of tests/data/packings (creepkit-jam --n 512 --pressure 1e-4 --seed 5) under
-# σ_ext = 0.1 P, D_c = 0.05, for 50 Heun steps and for 10 RKC2 steps (rkc2:8), by the built-in engine and by
+# σ_ext = 0.1 P, D_c = 0.05, for 50 Heun steps, 10 RKC2 steps (rkc2:8) and 50 Heun steps of Mode A, by the built-in engine and by
 # LAMMPS on 1 and 2 MPI ranks (--ranks 2 relaunches creepkit-creep under mpiexec); every frame of each
 # LAMMPS trajectory equals the built-in one to 1e-9 relative (compare_trajectories.cpp says relative to
 # what). One 2-rank Heun run stops at step 25 and resumes from its checkpoint.
@@ -91,8 +91,10 @@ set(_heun_args --sigma-ext 1e-5 --D-c 0.05 --dt 0.2 --duration 10 --frames-every
                --observables-every 1)
 set(_rkc_args --sigma-ext 1e-5 --D-c 0.05 --integrator rkc2:8 --dt 4 --duration 40 --frames-every 8
               --frames-per-decade 0 --observables-every 4)
+# Mode A (drag on the lattice velocity) at its default Δt, 0.004 t_0: 50 Heun steps.
+set(_modeA_args --sigma-ext 1e-5 --D-c 0.05 --mode A --duration 0.2 --frames-every 0.04 --frames-per-decade 0)
 set(CREEPKIT_BACKEND_TOLERANCE 1e-9)
-foreach(_scheme heun rkc)
+foreach(_scheme heun rkc modeA)
   set(_ref ${_work}/backend_${_scheme}_builtin.h5)
   add_test(NAME LammpsBackend.BuiltinReference_${_scheme}
            COMMAND ${CMAKE_COMMAND} -DOUT=${_ref} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_creep.cmake --
