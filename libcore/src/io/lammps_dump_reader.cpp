@@ -202,6 +202,8 @@ void LammpsDumpReader::setup_columns(const std::vector<std::string_view>& cols, 
       if (find(n) < 0) fail(line, "quaternion column '" + core::excerpt(n) + "' is not in ITEM: ATOMS");
   } else if (find("quatw") >= 0 && find("quati") >= 0 && find("quatj") >= 0 && find("quatk") >= 0) {
     qn = {"quatw", "quati", "quatj", "quatk"};
+  } else if (find("d2_quat[1]") >= 0 && find("d2_quat[2]") >= 0 && find("d2_quat[3]") >= 0 && find("d2_quat[4]") >= 0) {
+    qn = {"d2_quat[1]", "d2_quat[2]", "d2_quat[3]", "d2_quat[4]"};  // pair_style creepkit/overlap's array
   } else {
     std::vector<std::string> cand;
     for (const auto& [name, c] : at) {

@@ -40,7 +40,7 @@ struct ReaderOptions {
   /// file's times (LAMMPS without ITEM: TIME: time = step, with a warning).
   double time_per_step = 0.0;
   /// LAMMPS: the four quaternion columns (w, x, y, z) by name; empty = auto (quatw quati quatj quatk,
-  /// else the single compute c_X with columns c_X[1..4]).
+  /// else d2_quat[1..4] of a fix property/atom, else the single compute c_X with columns c_X[1..4]).
   std::vector<std::string> quat_columns;
 };
 
