@@ -94,7 +94,7 @@ creepkit_test_exe(test_analysis_slow analysis_slow slow creepkit::analysis)
 
 if(CREEPKIT_BUILD_APPS)
   creepkit_test_exe(test_apps apps fast creepkit_app_common HDF5::HDF5)
-  add_dependencies(test_apps creepkit-analyze creepkit-fit creepkit-export)   # the command-line tests run the built program
+  add_dependencies(test_apps creepkit-analyze creepkit-fit creepkit-export creepkit-import)   # the command-line tests run the built program
   set(CREEPKIT_ONE_PROCESS_SUITES_test_apps_slow StudyEndToEnd)   # its tests share one study run
   creepkit_test_exe(test_apps_slow apps_slow slow creepkit::io)
   if(TARGET test_apps_slow)
