@@ -77,3 +77,35 @@ foreach(_name IN ITEMS no_torque no_quaternions unset_quaternions)
   set_tests_properties(LammpsPairStyle.Refuses_${_name} PROPERTIES LABELS lammps
                        PASS_REGULAR_EXPRESSION "ERROR( on proc [0-9]+)?: pair_style creepkit/overlap: ${_refusal_${_name}}")
 endforeach()
+
+# From LAMMPS back to creepkit (docs/lammps.md, "From LAMMPS to creepkit"): the exported packing read by
+# creepkit-lmp and written again by LAMMPS itself, with write_data and write_dump, directly and through a
+# restart file (write_restart, read_restart, the fix again), each imported by creepkit-import. The
+# packings must equal the original to 1e-14 (cell and positions relative, quaternions up to sign),
+# except the orientations of the data files: LAMMPS 2022-01's write_data prints the d2_quat values of a
+# fix property/atom with %g, 6 significant digits (each component to 5e-7, so a quaternion to 1e-6 and,
+# normalised, to 2e-6), so those are asked to 2e-6.
+add_executable(creepkit_lammps_compare_import compare_imported.cpp)
+target_link_libraries(creepkit_lammps_compare_import PRIVATE creepkit::io creepkit_warnings)
+target_include_directories(creepkit_lammps_compare_import PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+set(_out ${_work}/write_data)
+add_test(NAME LammpsImport.LammpsWritesThePackingDirectlyAndThroughARestart
+         COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=1 $<TARGET_FILE:creepkit-lmp>
+                 -in ${CMAKE_CURRENT_SOURCE_DIR}/write_data.in -log none -var data ${_data} -var out ${_out})
+set_tests_properties(LammpsImport.LammpsWritesThePackingDirectlyAndThroughARestart PROPERTIES
+                     FIXTURES_REQUIRED lammps_data FIXTURES_SETUP lammps_write_data LABELS lammps)
+foreach(_route IN ITEMS data dump restart.data restart.dump)
+  string(REPLACE "." "_" _name ${_route})
+  add_test(NAME LammpsImport.ImportsTheFileLammpsWrote_${_name}
+           COMMAND creepkit-import ${_out}.${_route} -o ${_out}.${_route}.h5 --quiet)
+  set_tests_properties(LammpsImport.ImportsTheFileLammpsWrote_${_name} PROPERTIES
+                       FIXTURES_REQUIRED lammps_write_data FIXTURES_SETUP lammps_import_${_name} LABELS lammps)
+  set(_q_tolerance 1e-14)
+  if(_route MATCHES "data$")
+    set(_q_tolerance 2e-6)
+  endif()
+  add_test(NAME LammpsImport.ImportedPackingEqualsTheOriginal_${_name}
+           COMMAND creepkit_lammps_compare_import ${_packing} ${_out}.${_route}.h5 1e-14 ${_q_tolerance})
+  set_tests_properties(LammpsImport.ImportedPackingEqualsTheOriginal_${_name} PROPERTIES
+                       FIXTURES_REQUIRED lammps_import_${_name} LABELS lammps)
+endforeach()
