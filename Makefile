@@ -14,7 +14,7 @@ ASAN_COMPILER := -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang
 # Line tables only: sanitizer reports keep file:line without the compile time of full debug info.
 ASAN_DEBUG_INFO := -g1
 # The sanitizer build compiles only what the tests labelled fast need (and the apps their CLI tests run).
-FAST_TEST_TARGETS := test_core test_io test_analysis test_apps creepkit-analyze creepkit-fit creepkit-export fuzz_all
+FAST_TEST_TARGETS := test_core test_io test_analysis test_apps creepkit-analyze creepkit-fit creepkit-export creepkit-import fuzz_all
 # make fuzz: the libFuzzer build (Clang, ASan + UBSan, docs/fuzzing.md) and FUZZ_SECONDS per target, one at a time.
 FUZZ := build/fuzz
 FUZZ_SECONDS ?= 60

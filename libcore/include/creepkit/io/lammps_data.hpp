@@ -69,17 +69,19 @@ struct LammpsData {
 /// Reads a LAMMPS data file. Throws std::runtime_error as described above.
 LammpsData read_lammps_data(const std::filesystem::path& path, const LammpsDataOptions& options = {});
 
+/// A LAMMPS configuration in creepkit's gauge (state_from_lammps_data).
+struct LammpsImport {
+  core::State state;
+  Eigen::Matrix3d rotation;  ///< R, with h_sym = R h_L (det R = +1)
+};
+
 /// The state of a LAMMPS data file in creepkit's symmetric gauge (docs/model.md §1.4):
 ///   h_sym = sqrtm(h_Lᵀ h_L) = R h_L,  R = h_sym h_L⁻¹ a proper rotation,
 ///   s_i^u = h_L⁻¹ (x_i − origin) + image_i  (the lattice coordinates are the same in both gauges),
 ///   q_i = q(R) ⊗ q_i^L  (the orientations rotate with the frame),
 /// grain i = the i-th atom by ascending LAMMPS id; lengths times `length_scale` [d_p per file unit].
-/// So the state's positions are R (x_i − origin) + h_sym image_i, and the LAMMPS frame's vectors map to
+/// So the state's positions are R (x_i − origin) + h_sym image_i (lengths scaled), and the LAMMPS frame's vectors map to
 /// creepkit's as v = R v_L. Throws std::invalid_argument for a state that does not validate.
-struct LammpsImport {
-  core::State state;
-  Eigen::Matrix3d rotation;  ///< R, with h_sym = R h_L (det R = +1)
-};
 LammpsImport state_from_lammps_data(const LammpsData& data, double length_scale = 1.0);
 
 }  // namespace creepkit::io
