@@ -35,7 +35,7 @@ std::string usage_text(const std::string& app) {
          "    without the sub-styles: give them, e.g. --atom-style \"hybrid sphere ellipsoid\"); image flags,\n"
          "    if present, unwrap the positions. Grain ids are 0..N-1 in the order of ascending LAMMPS atom id.\n"
          "  Orientations (unit quaternions w x y z, body to lab): the Quaternions section (creepkit-export),\n"
-         "    the section write_data writes for 'fix ID all property/atom d2_quat 4' (header 'ID # d2_quat'),\n"
+         "    the section write_data writes for 'fix ID all property/atom d2_quat 4' (header 'ID # d_quat'),\n"
          "    or the Ellipsoids section of atom_style ellipsoid; --quaternions names one.\n"
          "  The cell: LAMMPS' box h_L (a1 = (lx,0,0), a2 = (xy,ly,0), a3 = (xz,yz,lz)) becomes creepkit's\n"
          "    symmetric h = sqrtm(h_L^T h_L) = R h_L: lattice coordinates are kept, orientations rotated by R\n"

@@ -172,7 +172,7 @@ TEST(LammpsData, RefusesBadFilesWithOneLineNamingTheField) {
   expect_refused("noquat.data", good.substr(0, quat), "Quaternions: no orientations");
   const std::size_t second_atom = good.find('\n', good.find("Atoms # sphere\n\n") + 17);
   expect_refused("truncated.data", good.substr(0, second_atom + 1), "Atoms: 1 rows, the header says 7 atoms");
-  expect_refused("shortquat.data", good.substr(0, good.rfind('\n', good.size() - 2) + 1), "has no quaternion");
+  expect_refused("shortquat.data", good.substr(0, good.rfind('\n', good.size() - 2) + 1), "has no row in the section");
   const Vector3d x0 = c.origin + c.h_l * c.s[0];
   expect_refused("nan.data", replace(good, " " + num(x0[0]) + " ", " nan "), "x 'nan' is not a finite number");
   const std::string box_line = num(c.origin[0]) + " " + num(c.origin[0] + c.h_l(0, 0)) + " xlo xhi";

@@ -304,7 +304,7 @@ void read_orientations(const DataText& t, const LammpsDataOptions& options, Lamm
     q[k] = qq.normalized();
   }
   for (std::size_t k = 0; k < q.size(); ++k) {
-    if (!q[k]) t.fail(name, "atom id " + std::to_string(d.id[k]) + " has no quaternion (a truncated file?)");
+    if (!q[k]) t.fail(name, "atom id " + std::to_string(d.id[k]) + " has no row in the section (a truncated file?)");
     d.orientation.push_back(*q[k]);
   }
 }
