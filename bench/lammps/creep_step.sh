@@ -13,7 +13,7 @@ trap 'rm -rf "$work"' EXIT
 mpi="mpiexec --oversubscribe"
 [ "$(id -u)" = 0 ] && mpi="$mpi --allow-run-as-root"
 "$bin/creepkit-export" "$here/../../data/packings/oct_n4096_p1e-4_s4096.h5" --format lammps-data -o "$work/r1.data" > /dev/null
-for r in 2 4; do /usr/bin/python3 "$here/replicate_data.py" "$work/r1.data" $r "$work/r$r.data"; done
+for r in 2 4; do /usr/bin/python3 "$here/replicate_data.py" "$work/r1.data" "$work/r$r.data" $r; done
 echo "| N | ranks | per creep step (13 evaluations) [ms] | per evaluation [ms] | grain-steps/s | peak memory [MB] | per grain [kB] |"
 echo "|---:|---:|---:|---:|---:|---:|---:|"
 for r in 1 2 4; do

@@ -1,58 +1,57 @@
 #!/usr/bin/python3
-"""Replicates a LAMMPS data file as creepkit-export --format lammps-data writes it (atom_style sphere,
-a Quaternions section) R x R x R times along its lattice vectors: the benchmark systems of
-bench/lammps/creep_step.sh (LAMMPS' own `replicate` refuses fix property/atom arrays).
+"""A creepkit-export LAMMPS data file (atom_style sphere + Quaternions) replicated K x K x K times: the cell
+K h (box lengths and tilts times K), atom i of copy (a, b, c) at x_i + a a1 + b a2 + c a3 with the id
+i + copy * N, the same image flags and quaternions. LAMMPS' own `replicate` refuses a system with a
+fix property/atom ("Cannot replicate with fixes that store atom quantities"), so the benchmark of
+docs/lammps.md ("Performance") replicates the file instead.
 
-    replicate_data.py IN.data R OUT.data
-
-The box is R times each lattice vector (tilts scale with it); copy (i, j, k) of atom n has ID
-n + N (i + R j + R^2 k) and position x + i a1 + j a2 + k a3, with the same orientation and image flags.
+    /usr/bin/python3 replicate_data.py PACKING.data OUT.data [K]
 """
 import sys
 
 
-def main(src, r, dst):
+def main():
+    src, dst = sys.argv[1], sys.argv[2]
+    k = int(sys.argv[3]) if len(sys.argv) > 3 else 2
     lines = open(src).read().split("\n")
-    box = {}
-    for line in lines:
-        w = line.split()
-        if w[-2:] in (["xlo", "xhi"], ["ylo", "yhi"], ["zlo", "zhi"]):
-            box[w[-2]] = (float(w[0]), float(w[1]))
-        elif w[-3:] == ["xy", "xz", "yz"]:
-            box["tilt"] = tuple(float(v) for v in w[:3])
-    lx, ly, lz = (box[k][1] - box[k][0] for k in ("xlo", "ylo", "zlo"))
-    xy, xz, yz = box["tilt"]
-    a = [(lx, 0.0, 0.0), (xy, ly, 0.0), (xz, yz, lz)]
-
-    def section(name):
-        i = lines.index(next(l for l in lines if l.split()[:1] == [name]))
-        rows, k = [], i + 2
-        while k < len(lines) and lines[k].strip():
-            rows.append(lines[k].split())
-            k += 1
-        return rows
-
-    atoms, quats = section("Atoms"), section("Quaternions")
+    box, tilt, atoms, quats, section = {}, [0.0, 0.0, 0.0], [], [], None
+    for line in lines[1:]:
+        tok = line.split("#")[0].split()
+        if not tok:
+            continue
+        if tok[-2:] in (["xlo", "xhi"], ["ylo", "yhi"], ["zlo", "zhi"]):
+            box[tok[-2][0]] = (float(tok[0]), float(tok[1]))
+        elif tok[-3:] == ["xy", "xz", "yz"]:
+            tilt = [float(t) for t in tok[:3]]
+        elif tok[0] in ("Atoms", "Quaternions"):
+            section = tok[0]
+        elif section == "Atoms":
+            atoms.append(tok)
+        elif section == "Quaternions":
+            quats.append(tok)
     n = len(atoms)
-    out = [f"LAMMPS data file: {src} replicated {r} x {r} x {r}", "", f"{n * r ** 3} atoms", "1 atom types", ""]
-    for k, key in enumerate(("x", "y", "z")):
-        lo = box[key + "lo"][0]
-        out.append(f"{lo!r} {lo + r * (lx, ly, lz)[k]!r} {key}lo {key}hi")
-    out += [f"{r * xy!r} {r * xz!r} {r * yz!r} xy xz yz", "", "Atoms # sphere", ""]
-    copies = [(i, j, k) for k in range(r) for j in range(r) for i in range(r)]
-    for c, (i, j, k) in enumerate(copies):
-        shift = [i * a[0][d] + j * a[1][d] + k * a[2][d] for d in range(3)]
-        for w in atoms:
-            x = [float(w[4 + d]) + shift[d] for d in range(3)]
-            out.append(" ".join([str(int(w[0]) + n * c)] + w[1:4] + [repr(v) for v in x] + w[7:]))
+    lx, ly, lz = (box[a][1] - box[a][0] for a in "xyz")
+    xy, xz, yz = tilt
+    a1, a2, a3 = (lx, 0.0, 0.0), (xy, ly, 0.0), (xz, yz, lz)
+    out = ["LAMMPS data file: %s replicated %d x %d x %d" % (src, k, k, k), "",
+           "%d atoms" % (n * k ** 3), "1 atom types", ""]
+    for a in "xyz":
+        lo, hi = box[a]
+        out.append("%r %r %slo %shi" % (lo, lo + k * (hi - lo), a, a))
+    out += ["%r %r %r xy xz yz" % (k * xy, k * xz, k * yz), "", "Atoms # sphere", ""]
+    copies = [(a, b, c) for c in range(k) for b in range(k) for a in range(k)]
+    for m, (a, b, c) in enumerate(copies):
+        shift = [a * a1[d] + b * a2[d] + c * a3[d] for d in range(3)]
+        for t in atoms:  # id type diameter density x y z ix iy iz
+            x = [repr(float(t[4 + d]) + shift[d]) for d in range(3)]
+            out.append(" ".join([str(int(t[0]) + m * n)] + t[1:4] + x + t[7:]))
     out += ["", "Quaternions", ""]
-    for c in range(len(copies)):
-        for w in quats:
-            out.append(" ".join([str(int(w[0]) + n * c)] + w[1:]))
-    open(dst, "w").write("\n".join(out) + "\n")
+    for m in range(len(copies)):
+        for t in quats:
+            out.append(" ".join([str(int(t[0]) + m * n)] + t[1:]))
+    with open(dst, "w") as f:
+        f.write("\n".join(out) + "\n")
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 4:
-        sys.exit(__doc__)
-    main(sys.argv[1], int(sys.argv[2]), sys.argv[3])
+    main()
