@@ -1,9 +1,7 @@
 #include "creepkit/core/contact/evaluate.hpp"
 
-#include "creepkit/core/contact/octahedron_kernel.hpp"
+#include "evaluation_pass.hpp"
 #include "evaluation_path.hpp"
-#include "octahedron_contact.hpp"
-#include "creepkit/core/pair_search.hpp"
 
 #include "creepkit/core/format.hpp"
 
@@ -20,19 +18,7 @@ namespace creepkit::core {
 namespace {
 
 constexpr std::int64_t kSumBlock = 256;       // grains per fixed summation block
-constexpr std::int64_t kChunk = 32;           // grains per dynamic-schedule chunk (load balance only)
 constexpr std::int64_t kParallelMin = 1024;   // below this many grains, loops run serially
-
-
-void zero_partial(detail::GrainPartial& p) {
-  p.energy = 0.0;
-  p.virial.setZero();
-  p.vmax = 0.0;
-  p.n_contacts = 0;
-  p.n_errors = 0;
-  p.flags_or = 0;
-  p.types.fill(0);
-}
 
 void add_partial(detail::GrainPartial& a, const detail::GrainPartial& b) {
   a.energy += b.energy;
@@ -90,20 +76,6 @@ void validate_inputs(const State& state, const ContactModel& model, const Verlet
   state.cell.check_cutoff(model.interaction_range(), "contact range 2 R_max");
 }
 
-// What the phases of one evaluation share: the inputs, the outputs, and the choices made once.
-struct Pass {
-  const State& state;
-  const ContactModel& model;
-  const VerletList& nl;
-  const EvaluationOptions& options;
-  Evaluation& out;
-  EvaluationWorkspace& ws;
-  std::int64_t n;       // grains
-  bool par;             // n ≥ kParallelMin: the loops run in parallel
-  bool octahedra_only;  // the compact OctahedronPose path
-  bool direct;          // one thread, no contact list: the pair pass adds to the grains itself (no slots)
-};
-
 // ---- per-grain geometry, once per evaluation ---------------------------------------------------------
 // All-octahedron models use the compact poses of octahedron_kernel.hpp (rotation + R, 80 bytes a grain);
 // any other shape the general GrainGeometry cache. Both call the same octahedron kernel on the same
@@ -132,20 +104,22 @@ void compute_poses(const Pass& e) {
   }
 }
 
-// The workspace's slots and the per-grain outputs sized for this evaluation; the per-grain totals zeroed
-// when the pair pass adds to them directly.
+// The workspace's slots and the per-grain outputs sized for this evaluation (the direct pass writes every
+// per-grain total itself, block by block).
 void size_outputs(const Pass& e) {
   EvaluationWorkspace& ws = e.ws;
   Evaluation& out = e.out;
   const std::size_t n = static_cast<std::size_t>(e.n);
   const std::size_t npairs = static_cast<std::size_t>(e.nl.n_pairs());
-  if (!e.direct) {
+  const bool one_block = e.direct && e.block >= e.n;  // no pair leaves its block: no slot
+  if (!one_block) {
     ws.contact_of_pair.resize(npairs);
     ws.slots.resize(npairs);
   }
-  // The per-slot volume, energy, separation and type only for the contact list: without it the pair loop
-  // writes one 80-byte slot per contact (the gather needs no more).
-  if (e.options.collect_contacts) {
+  if (e.direct && !one_block) ws.outward_flags.resize(n);
+  // The per-slot volume, energy, separation and type for the contact list and the pairs that leave their
+  // block: otherwise the pair loop writes one 80-byte slot per contact (the gather needs no more).
+  if (e.options.collect_contacts || !one_block) {
     ws.slot_volume.resize(npairs);
     ws.slot_energy.resize(npairs);
     ws.slot_d.resize(npairs);
@@ -157,224 +131,22 @@ void size_outputs(const Pass& e) {
   out.moment.resize(n);
   out.contact_count.resize(n);
   out.grain_flags.resize(n);
-  if (e.direct) {
-    std::fill(out.force.begin(), out.force.end(), Eigen::Vector3d::Zero());
-    std::fill(out.moment.begin(), out.moment.end(), Eigen::Vector3d::Zero());
-    std::fill(out.contact_count.begin(), out.contact_count.end(), 0);
-    std::fill(out.grain_flags.begin(), out.grain_flags.end(), static_cast<std::uint8_t>(kGrainOk));
-  }
 }
 
-// ---- pairs: each half-list pair once, by the owner of row i -------------------------------------------
-// On one thread without the contact list (the dynamics on one core), each pair's force and moments go
-// straight to both grains in the pair loop, run in ascending i: grain g then receives its terms in
-// ascending partner index from zero, the order of the gather below, so the bits are those of the slots
-// and the gather (and of any thread count); no slot is written or read back.
-
-// Each row's pairs in batches of kBatch: first every separation and the circumsphere test, without a branch
-// (the candidates' loads overlap, and the test, unpredictable, decides only how far the batch's count
-// moves), the poses of the candidates prefetched; then the kernel on the candidates, ascending p.
-constexpr std::int64_t kBatch = 32;
-
-// What the pair pass reads for every row, set once per evaluation.
-struct PairPass {
-  const Pass& e;
-  const Eigen::Matrix3d& h;
-  const std::vector<std::int64_t>& half_off;
-  const std::vector<std::int32_t>& half_j;
-  ContactLaw law;
-  bool collect;     // the contact list: per-slot volume, energy, separation and type
-  bool classify;    // contact-type labels
-  // One circumradius for all shapes (one species, the usual case): the circumsphere test needs no per-grain
-  // load, and the rejected pairs (most candidates) touch only j's coordinates.
-  double r_common;
-  bool one_radius;
-};
-
-// Row i during the pair pass: its partial sums and its next slot.
-struct Row {
-  std::size_t ui;
-  detail::GrainPartial& part;
-  std::int64_t slot;
-};
-
-// One batch's candidate pairs: half-list index, separation d and (octahedra) d in i's body frame.
-struct Batch {
-  std::int64_t p[kBatch];
-  Eigen::Vector3d d[kBatch];
-  Eigen::Vector3d da[kBatch];
-  int n = 0;
-};
-
-// The batch's pairs [p0, p1) of row i whose circumspheres overlap (branch-free).
-[[gnu::always_inline]] inline void circumsphere_candidates(const PairPass& pp, const Row& row, std::int64_t p0, std::int64_t p1, Batch& b) {
-  const Pass& e = pp.e;
-  const EvaluationWorkspace& ws = e.ws;
-  const Eigen::Vector3d& si = e.state.s[row.ui];
-  const double ri = e.octahedra_only ? ws.poses[row.ui].circumradius : ws.geometry[row.ui].circumradius;
-  int n_cand = 0;
-  for (std::int64_t p = p0; p < p1; ++p) {
-    const std::size_t up = static_cast<std::size_t>(p);
-    const std::size_t uj = static_cast<std::size_t>(pp.half_j[up]);
-    const Eigen::Vector3d d = pp.h * detail::wrapped_difference(si, e.state.s[uj]);  // = h (Δs − round Δs)
-    const double rsum =
-        pp.one_radius ? 2.0 * pp.r_common
-                      : ri + (e.octahedra_only ? ws.poses[uj].circumradius : ws.geometry[uj].circumradius);
-    if (!e.direct) e.ws.contact_of_pair[up] = -1;
-    b.p[n_cand] = p;
-    b.d[n_cand] = d;
-    const bool near = d.squaredNorm() < rsum * rsum;  // circumspheres overlap (false for NaN)
-    if (e.octahedra_only) __builtin_prefetch(&ws.poses[uj]);
-    n_cand += near ? 1 : 0;
-  }
-  b.n = n_cand;
-}
-
-// Octahedra: i's face that faces j, the kernel's first separating axis (it separates 28% of the
-// candidates on a jammed packing), also in a branch-free pass; the kernel goes on from there with d in
-// i's body frame. (j's facing face in this pass as well measured 2% slower.)
-[[gnu::always_inline]] inline void facing_face_candidates(const PairPass& pp, const Row& row, Batch& b) {
-  const EvaluationWorkspace& ws = pp.e.ws;
-  const Eigen::Matrix3d& qi = ws.poses[row.ui].rotation;
-  const double ri = ws.poses[row.ui].circumradius;
-  int n_left = 0;
-  for (int k = 0; k < b.n; ++k) {
-    const OctahedronPose& pj = ws.poses[static_cast<std::size_t>(pp.half_j[static_cast<std::size_t>(b.p[k])])];
-    Eigen::Vector3d da;
-    const bool separated =
-        detail::octahedron_facing_face_separates(qi, ri, pj.rotation, pj.circumradius, b.d[k], da);
-    b.p[n_left] = b.p[k];
-    b.d[n_left] = b.d[k];
-    b.da[n_left] = da;
-    n_left += separated ? 0 : 1;
-  }
-  b.n = n_left;
-}
-
-// One result of either kernel into the slots: a contact (V > 0) or an error; the vectors and the
-// energy of anything else are zero (in a PairResult; an OctahedronContact leaves them unset).
-template <class Result>
-[[gnu::always_inline]] inline void record(const PairPass& pp, Row& row, std::size_t up, std::size_t uj, const Eigen::Vector3d& d,
-                   const Result& r, ContactType type) {
-  detail::GrainPartial& part = row.part;
-  const bool err = (r.flags & kPairErrorMask) != 0;
-  part.flags_or |= r.flags;
-  if (err) ++part.n_errors;
-  const bool contact = r.volume > 0.0;
-  if (!contact && !err) return;
-  if (contact) {
-    part.energy += r.energy;
-    part.virial.noalias() -= r.force_i * d.transpose();  // F_{i←j} ⊗ (r_i − r_j)
-    part.vmax = std::max(part.vmax, r.volume);
-    ++part.n_contacts;
-    ++part.types[static_cast<std::size_t>(type)];
-  }
-  const std::size_t ui = row.ui;
-  Evaluation& out = pp.e.out;
-  if (pp.e.direct) {  // what the gather adds from this pair's slot, to both grains
-    const Eigen::Vector3d f = contact ? Eigen::Vector3d(r.force_i) : Eigen::Vector3d::Zero();
-    const Eigen::Vector3d mi = contact ? Eigen::Vector3d(r.moment_i) : Eigen::Vector3d::Zero();
-    const Eigen::Vector3d mj = contact ? Eigen::Vector3d(r.moment_j) : Eigen::Vector3d::Zero();
-    out.force[ui] += f;
-    out.moment[ui] += mi;
-    out.force[uj] -= f;
-    out.moment[uj] += mj;
-    out.contact_count[ui] += contact ? 1 : 0;
-    out.contact_count[uj] += contact ? 1 : 0;
-    if (err) {
-      out.grain_flags[ui] |= kGrainPairError;
-      out.grain_flags[uj] |= kGrainPairError;
-    }
-    return;
-  }
-  EvaluationWorkspace& ws = pp.e.ws;
-  const std::size_t us = static_cast<std::size_t>(row.slot);
-  ws.contact_of_pair[up] = static_cast<std::int32_t>(row.slot);
-  if (contact) {
-    ws.slots[us] = detail::ContactSlot{r.force_i, r.moment_i, r.moment_j, r.flags, 1u};
-  } else {
-    ws.slots[us] = detail::ContactSlot{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                                       Eigen::Vector3d::Zero(), r.flags, 0u};
-  }
-  if (pp.collect) {
-    ws.slot_volume[us] = r.volume;
-    ws.slot_energy[us] = contact ? r.energy : 0.0;
-    ws.slot_d[us] = d;
-    ws.slot_type[us] = static_cast<std::uint8_t>(type);
-  }
-  ++row.slot;
-}
-
-// The kernel on the batch's candidate c, recorded.
-[[gnu::always_inline]] inline void evaluate_candidate(const PairPass& pp, Row& row, const Batch& b, int c) {
-  const EvaluationWorkspace& ws = pp.e.ws;
-  const std::size_t ui = row.ui;
-  const std::size_t up = static_cast<std::size_t>(b.p[c]);
-  const std::size_t uj = static_cast<std::size_t>(pp.half_j[up]);
-  const Eigen::Vector3d& d = b.d[c];
-  if (pp.e.octahedra_only) {
-    // The lean form of the octahedron kernel (no PairResult to zero for every candidate pair).
-    const OctahedronPose& pi = ws.poses[ui];
-    const OctahedronPose& pj = ws.poses[uj];
-    const Eigen::Vector3d& da = b.da[c];  // d in i's body frame
-    detail::OctahedronContact oc;
-    detail::octahedron_contact_after_face_i(pi.rotation, pi.circumradius, pj.rotation, pj.circumradius, d, da,
-                                            pp.law, oc);
-    record(pp, row, up, uj, d, oc,
-           pp.classify && oc.volume > 0.0 ? classify_octahedron_contact(pi, pj, oc.s_i) : ContactType::none);
-  } else {
-    const PairResult r = evaluate_pair(ws.geometry[ui], ws.geometry[uj], d, pp.law, pp.classify);
-    record(pp, row, up, uj, d, r, r.type);
-  }
-}
-
-// Row i's pairs, batch by batch, into its partial sums and slots (or, direct, into the grains).
-inline void pair_row(const PairPass& pp, std::int64_t i) {
-  const std::size_t ui = static_cast<std::size_t>(i);
-  Row row{ui, pp.e.ws.partial[ui], pp.half_off[ui]};
-  zero_partial(row.part);
-  const std::int64_t row_end = pp.half_off[ui + 1];
-  for (std::int64_t p0 = pp.half_off[ui]; p0 < row_end; p0 += kBatch) {
-    const std::int64_t p1 = std::min(row_end, p0 + kBatch);
-    Batch b;
-    circumsphere_candidates(pp, row, p0, p1, b);
-    if (pp.e.octahedra_only) facing_face_candidates(pp, row, b);
-    for (int c = 0; c < b.n; ++c) evaluate_candidate(pp, row, b, c);
-  }
-}
-
+// The slot pass (with the contact list): every row's pairs into its slots and partials, for the gather.
 void pair_pass(const Pass& e) {
-  const ContactModel& model = e.model;
-  const double r_common = model.shapes.front().circumradius();
-  const bool one_radius = std::all_of(model.shapes.begin(), model.shapes.end(), [&](const ConvexPolyhedron& x) {
-    return x.circumradius() == r_common;
-  });
-  const PairPass pp{e,
-                    e.state.cell.h(),
-                    e.nl.half_offsets(),
-                    e.nl.half_j(),
-                    model.law,
-                    e.options.collect_contacts,
-                    e.options.classify_contacts,
-                    r_common,
-                    one_radius};
+  const PairPass pp = make_pair_pass(e, Sink::slots);
   const std::int64_t n = e.n;
-#pragma omp parallel for schedule(dynamic, kChunk) if (e.par && !e.direct)
-  for (std::int64_t i = 0; i < n; ++i) pair_row(pp, i);
-}
-
-// ---- gather per grain over the full list, ascending j -----------------------------------------------
-// (direct: the pair pass has added every pair to its grains; only the flags and the lattice forces remain)
-void gather_direct(const Pass& e) {
-  const Eigen::Matrix3d& h = e.state.cell.h();
-  Evaluation& out = e.out;
-  for (std::int64_t i = 0; i < e.n; ++i) {
+#pragma omp parallel for schedule(dynamic, kChunk) if (e.par)
+  for (std::int64_t i = 0; i < n; ++i) {
     const std::size_t ui = static_cast<std::size_t>(i);
-    if (!out.force[ui].allFinite() || !out.moment[ui].allFinite()) out.grain_flags[ui] |= kGrainNonFinite;
-    out.lattice_force[ui] = h.transpose() * out.force[ui];
+    Row row{ui, e.ws.partial[ui], pp.half_off[ui]};
+    zero_partial(row.part);
+    pair_batches(pp, row, pp.half_off[ui], pp.half_off[ui + 1]);
   }
 }
 
+// ---- gather per grain over the full list, ascending j (the slot pass) --------------------------------
 void gather_slots(const Pass& e) {
   const Eigen::Matrix3d& h = e.state.cell.h();
   const std::vector<std::int64_t>& full_off = e.nl.full_offsets();
@@ -518,18 +290,18 @@ void evaluate(const State& state, const ContactModel& model, const VerletList& n
       std::all_of(model.shapes.begin(), model.shapes.end(),
                   [](const ConvexPolyhedron& s) { return s.kind() == ShapeKind::octahedron; });
 #if defined(_OPENMP)
-  const bool one_thread = !par || omp_get_max_threads() == 1;
+  const std::int64_t threads = par ? omp_get_max_threads() : 1;
 #else
-  const bool one_thread = true;
+  const std::int64_t threads = 1;
 #endif
-  const bool direct = one_thread && !options.collect_contacts;
-  const Pass e{state, model, nl, options, out, ws, n, par, octahedra_only, direct};
+  const bool direct = !options.collect_contacts;
+  const Pass e{state, model, nl, options, out, ws, n, par, octahedra_only, direct, owned_block_size(n, threads)};
   compute_poses(e);
   size_outputs(e);
-  pair_pass(e);
   if (direct) {
-    gather_direct(e);
+    direct_pass(e);
   } else {
+    pair_pass(e);
     gather_slots(e);
   }
   write_stress(e, sum_blocks(e));

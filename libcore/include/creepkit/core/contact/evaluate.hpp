@@ -143,11 +143,13 @@ struct EvaluationWorkspace {
   std::vector<OctahedronPose> poses;          // per grain, all-octahedron models (compact kernel)
   std::vector<std::int32_t> contact_of_pair;  // per half pair: slot index or −1
   std::vector<detail::ContactSlot> slots;     // compact per-row slots (row i starts at half_offsets[i])
-  // Per slot, only with EvaluationOptions::collect_contacts (for the contact list):
+  // Per slot, with EvaluationOptions::collect_contacts (for the contact list) and for the pairs that leave
+  // their block in the direct pass:
   std::vector<double> slot_volume, slot_energy;
   std::vector<Eigen::Vector3d> slot_d;
   std::vector<std::uint8_t> slot_type;
   std::vector<detail::GrainPartial> partial;
+  std::vector<std::uint32_t> outward_flags;   // per grain: kernel flags of its row's pairs leaving its block
 };
 
 /// Evaluates `state` under `model` using the neighbour list `nl` (built for this N, interaction range ≥
