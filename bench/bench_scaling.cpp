@@ -5,8 +5,10 @@
 // memory per grain (the bytes held by the State, the Evaluation and the VerletList, by capacity) and the
 // process's peak resident set (VmHWM; run one N per process to difference two sizes). BM_StreamTriad is
 // the memory-bandwidth control: a = b + s c over 3 × 64 MB, no contact work.
+// N = 4096 runs twice: in the file's numbering (morton:0) and renumbered along the Morton curve (morton:1).
 // Run: bench-bench_scaling --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-//      [--benchmark_filter=BM_Step/N:4096/] ; arguments are N, threads and (steps) the integrator.
+//      [--benchmark_filter=BM_Step/N:4096/] ; arguments are N, threads, (steps) the integrator
+//      (0 Heun, 1 RKC2 with 4 stages) and the numbering.
 #include "replicated_packing.hpp"
 
 #include "creepkit/core/dynamics/builtin_backend.hpp"
@@ -19,6 +21,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 
 namespace ck = creepkit::core;
 
@@ -32,19 +35,20 @@ struct Case {
   ck::CreepProtocol protocol;
 };
 
-const Case& get_case(std::int64_t n) {
-  static std::map<std::int64_t, Case> cache;
-  auto it = cache.find(n);
+// N = 4096 k³; `morton` matters for N = 4096 only (the replicas are always renumbered).
+const Case& get_case(std::int64_t n, bool morton) {
+  static std::map<std::pair<std::int64_t, bool>, Case> cache;
+  auto it = cache.find({n, morton});
   if (it != cache.end()) return it->second;
   const int k = n == 4096 ? 1 : n == 32768 ? 2 : 4;
-  creepkit::io::Packing p = creepkit::bench::replicated_jammed_packing(k);
+  creepkit::io::Packing p = creepkit::bench::replicated_jammed_packing(k, morton);
   Case c{std::move(p.state), std::move(p.model), {}};
   c.protocol.pressure = p.pressure;
   c.protocol.sigma_ext = 1e-2 * p.pressure;
   c.protocol.duration = 1e9;
   c.protocol.skin = p.parameters.contains("skin") ? p.parameters["skin"].get<double>() : ck::kDefaultSkin;
   c.protocol = ck::resolve_creep_protocol(c.protocol, c.model, c.state.cell);
-  return cache.emplace(n, std::move(c)).first->second;
+  return cache.emplace(std::make_pair(n, morton), std::move(c)).first->second;
 }
 
 template <class T>
@@ -91,7 +95,7 @@ void memory_counters(benchmark::State& st, const ck::State& x, const ck::Overdam
 
 void BM_Step(benchmark::State& st) {
   omp_set_num_threads(static_cast<int>(st.range(1)));
-  const Case& c = get_case(st.range(0));
+  const Case& c = get_case(st.range(0), st.range(3) != 0);
   ck::OverdampedSystem system(c.model, c.protocol.overdamped_params(), c.protocol.skin);
   const ck::RateFunction rates = [&system](const ck::State& s, ck::StateRates& r) { system(s, r); };
   const std::unique_ptr<ck::Integrator> integrator = ck::make_integrator(kIntegrators[st.range(2)]);
@@ -111,7 +115,7 @@ void BM_Step(benchmark::State& st) {
 
 void BM_RateEvaluation(benchmark::State& st) {
   omp_set_num_threads(static_cast<int>(st.range(1)));
-  const Case& c = get_case(st.range(0));
+  const Case& c = get_case(st.range(0), st.range(2) != 0);
   ck::OverdampedSystem system(c.model, c.protocol.overdamped_params(), c.protocol.skin);
   ck::StateRates r;
   system(c.state, r);
@@ -126,26 +130,33 @@ void BM_RateEvaluation(benchmark::State& st) {
 void BM_StreamTriad(benchmark::State& st) {
   omp_set_num_threads(static_cast<int>(st.range(0)));
   const std::int64_t n = std::int64_t{8} << 20;  // 8 Mi doubles = 64 MB per array
-  std::vector<double> a(static_cast<std::size_t>(n)), b(static_cast<std::size_t>(n), 1.0), c(static_cast<std::size_t>(n), 2.0);
+  const std::size_t un = static_cast<std::size_t>(n);
+  std::vector<double> a(un), b(un, 1.0), c(un, 2.0);
   for (auto _ : st) {
 #pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) a[static_cast<std::size_t>(i)] = b[static_cast<std::size_t>(i)] + 0.5 * c[static_cast<std::size_t>(i)];
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      a[k] = b[k] + 0.5 * c[k];
+    }
     benchmark::DoNotOptimize(a.data());
   }
   st.SetBytesProcessed(st.iterations() * n * 3 * static_cast<std::int64_t>(sizeof(double)));
 }
 
+// (N, morton): the file's numbering and the Morton one at N = 4096, then the renumbered replicas.
+constexpr std::pair<std::int64_t, std::int64_t> kInputs[] = {{4096, 0}, {4096, 1}, {32768, 1}, {262144, 1}};
+
 void step_args(benchmark::internal::Benchmark* b) {
-  for (std::int64_t n : {4096, 32768, 262144})
+  for (const auto& [n, morton] : kInputs)
     for (std::int64_t integ : {0, 1})
-      for (std::int64_t t : {1, 2}) b->Args({n, t, integ});
-  b->ArgNames({"N", "threads", "integrator"})->UseRealTime()->Unit(benchmark::kMillisecond);
+      for (std::int64_t t : {1, 2}) b->Args({n, t, integ, morton});
+  b->ArgNames({"N", "threads", "integrator", "morton"})->UseRealTime()->Unit(benchmark::kMillisecond);
 }
 
 void eval_args(benchmark::internal::Benchmark* b) {
-  for (std::int64_t n : {4096, 32768, 262144})
-    for (std::int64_t t : {1, 2}) b->Args({n, t});
-  b->ArgNames({"N", "threads"})->UseRealTime()->Unit(benchmark::kMillisecond);
+  for (const auto& [n, morton] : kInputs)
+    for (std::int64_t t : {1, 2}) b->Args({n, t, morton});
+  b->ArgNames({"N", "threads", "morton"})->UseRealTime()->Unit(benchmark::kMillisecond);
 }
 
 }  // namespace

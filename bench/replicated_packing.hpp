@@ -13,13 +13,13 @@ namespace creepkit::bench {
 inline const std::filesystem::path kJammedPacking4096 =
     std::filesystem::path(__FILE__).parent_path().parent_path() / "data" / "packings" / "oct_n4096_p1e-4_s4096.h5";
 
-/// The jammed N = 4096 packing (pressure 1e-4) replicated k times along each lattice axis.
-inline io::Packing replicated_jammed_packing(int k) {
+/// The jammed N = 4096 packing (pressure 1e-4) replicated k times along each lattice axis; k > 1 or
+/// `morton` renumbered along the Morton curve (k = 1 and not `morton`: the file's own numbering, which
+/// predates the Morton numbering of new packings).
+inline io::Packing replicated_jammed_packing(int k, bool morton) {
   io::Packing p = io::read_packing(kJammedPacking4096);
-  if (k > 1) {
-    p.state = core::replicate_packing(p.state, k);
-    core::sort_grains_spatially(p.state);
-  }
+  if (k > 1) p.state = core::replicate_packing(p.state, k);
+  if (k > 1 || morton) core::sort_grains_spatially(p.state);
   return p;
 }
 

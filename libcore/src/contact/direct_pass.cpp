@@ -5,7 +5,8 @@
 namespace creepkit::core::evaluation_phases {
 namespace {
 
-constexpr std::int64_t kBlocksPerThread = 8;  // owned blocks per thread in the direct pass (load balance)
+constexpr std::int64_t kBlocksPerThread = 2;  // owned blocks per thread: few, since every pair between two
+                                              // blocks costs a slot written and read back (docs/benchmarks.md)
 constexpr std::int64_t kMinOwnedBlock = 128;  // grains; smaller blocks send most pairs through slots
 
 }  // namespace
@@ -59,7 +60,8 @@ void start_from_earlier_blocks(const Pass& e, std::int64_t g, std::int64_t block
   Eigen::Vector3d M = Eigen::Vector3d::Zero();
   std::int32_t nc = 0;
   std::uint8_t flags = kGrainOk;
-  for (std::int64_t p = full_off[ug]; p < full_off[ug + 1] && full_idx[static_cast<std::size_t>(p)] < block_begin; ++p) {
+  const std::int64_t p_end = full_off[ug + 1];
+  for (std::int64_t p = full_off[ug]; p < p_end && full_idx[static_cast<std::size_t>(p)] < block_begin; ++p) {
     const std::int32_t c = ws.contact_of_pair[static_cast<std::size_t>(f2h[static_cast<std::size_t>(p)])];
     if (c < 0) continue;
     const detail::ContactSlot& sl = ws.slots[static_cast<std::size_t>(c)];

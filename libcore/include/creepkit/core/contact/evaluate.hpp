@@ -17,9 +17,16 @@
 // Determinism (results bitwise independent of the OpenMP thread count):
 //  * per-grain geometry computed once per evaluation, one grain per iteration (all-octahedron models: the
 //    compact OctahedronPose of octahedron_kernel.hpp; otherwise make_grain_geometry);
-//  * each half-list pair (i < j) evaluated ONCE by the thread owning row i; overlapping pairs are stored in
-//    compact per-row slots; per-grain totals are then GATHERED over the full list in ascending j order
-//    (each thread writes only its own i);
+//  * each half-list pair (i < j) evaluated ONCE by the thread owning row i, and each grain's force, moment
+//    and counts summed over its partners in ascending index order, from zero. With the contact list
+//    (options.collect_contacts) every overlapping pair goes to a compact per-row slot and the totals are
+//    GATHERED over the full list (each thread writes only its own i). Without it (the dynamics) the grains
+//    are cut into contiguous blocks, a few per thread (direct_pass.cpp): a block's owner adds each pair
+//    inside the block to both grains as it goes, and a pair between two blocks goes through a slot
+//    (written in a first pass over all rows, read by both owners in that same order). The block size
+//    changes only which pairs take a slot, never an addition's operands or order: the bits equal the
+//    gather's, on any thread count. (Speed: a slot costs memory traffic, so grains numbered along the
+//    Morton curve, few of whose pairs cross a block, scale best; docs/benchmarks.md, "Threads");
 //  * energy, virial, counts: per-grain partials (row i, ascending j), summed in fixed blocks of grains and
 //    the blocks added serially in block order. No floating-point reduction clauses, no atomics.
 //  Because non-overlapping pairs contribute nothing, the results equal those of an all-pairs loop with the
