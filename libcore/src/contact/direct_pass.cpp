@@ -5,13 +5,14 @@
 namespace creepkit::core::evaluation_phases {
 namespace {
 
-constexpr std::int64_t kBlocksPerThread = 2;  // owned blocks per thread: few, since every pair between two
-                                              // blocks costs a slot written and read back (docs/benchmarks.md)
+// Owned blocks per thread: as few as possible, since every pair between two blocks costs a slot written
+// and read back (2 per thread measured 1–4% slower on 2 threads than 1, docs/benchmarks.md).
+constexpr std::int64_t kBlocksPerThread = 1;
 constexpr std::int64_t kMinOwnedBlock = 128;  // grains; smaller blocks send most pairs through slots
 
 }  // namespace
 
-// All grains in one block on one thread, else about kBlocksPerThread blocks per thread. The results do not
+// All grains in one block on one thread, else kBlocksPerThread blocks per thread. The results do not
 // depend on it (see direct_pass).
 std::int64_t owned_block_size(std::int64_t n, std::int64_t threads) {
   if (threads <= 1) return std::max<std::int64_t>(n, 1);

@@ -21,7 +21,7 @@
 //    and counts summed over its partners in ascending index order, from zero. With the contact list
 //    (options.collect_contacts) every overlapping pair goes to a compact per-row slot and the totals are
 //    GATHERED over the full list (each thread writes only its own i). Without it (the dynamics) the grains
-//    are cut into contiguous blocks, a few per thread (direct_pass.cpp): a block's owner adds each pair
+//    are cut into contiguous blocks, one per thread (direct_pass.cpp): a block's owner adds each pair
 //    inside the block to both grains as it goes, and a pair between two blocks goes through a slot
 //    (written in a first pass over all rows, read by both owners in that same order). The block size
 //    changes only which pairs take a slot, never an addition's operands or order: the bits equal the
