@@ -6,7 +6,7 @@ namespace creepkit::core::evaluation_phases {
 namespace {
 
 // Owned blocks per thread: as few as possible, since every pair between two blocks costs a slot written
-// and read back (2 per thread measured 1–4% slower on 2 threads than 1, docs/benchmarks.md).
+// and read back (2 per thread measured up to 6% slower on 2 threads than 1, docs/benchmarks.md).
 constexpr std::int64_t kBlocksPerThread = 1;
 constexpr std::int64_t kMinOwnedBlock = 128;  // grains; smaller blocks send most pairs through slots
 
