@@ -17,9 +17,16 @@
 // Determinism (results bitwise independent of the OpenMP thread count):
 //  * per-grain geometry computed once per evaluation, one grain per iteration (all-octahedron models: the
 //    compact OctahedronPose of octahedron_kernel.hpp; otherwise make_grain_geometry);
-//  * each half-list pair (i < j) evaluated ONCE by the thread owning row i; overlapping pairs are stored in
-//    compact per-row slots; per-grain totals are then GATHERED over the full list in ascending j order
-//    (each thread writes only its own i);
+//  * each half-list pair (i < j) evaluated ONCE by the thread owning row i, and each grain's force, moment
+//    and counts summed over its partners in ascending index order, from zero. With the contact list
+//    (options.collect_contacts) every overlapping pair goes to a compact per-row slot and the totals are
+//    GATHERED over the full list (each thread writes only its own i). Without it (the dynamics) the grains
+//    are cut into contiguous blocks, one per thread (direct_pass.cpp): a block's owner adds each pair
+//    inside the block to both grains as it goes, and a pair between two blocks goes through a slot
+//    (written in a first pass over all rows, read by both owners in that same order). The block size
+//    changes only which pairs take a slot, never an addition's operands or order: the bits equal the
+//    gather's, on any thread count. (Speed: a slot costs memory traffic, so grains numbered along the
+//    Morton curve, few of whose pairs cross a block, scale best; docs/benchmarks.md, "Threads");
 //  * energy, virial, counts: per-grain partials (row i, ascending j), summed in fixed blocks of grains and
 //    the blocks added serially in block order. No floating-point reduction clauses, no atomics.
 //  Because non-overlapping pairs contribute nothing, the results equal those of an all-pairs loop with the
@@ -143,11 +150,13 @@ struct EvaluationWorkspace {
   std::vector<OctahedronPose> poses;          // per grain, all-octahedron models (compact kernel)
   std::vector<std::int32_t> contact_of_pair;  // per half pair: slot index or −1
   std::vector<detail::ContactSlot> slots;     // compact per-row slots (row i starts at half_offsets[i])
-  // Per slot, only with EvaluationOptions::collect_contacts (for the contact list):
+  // Per slot, with EvaluationOptions::collect_contacts (for the contact list) and for the pairs that leave
+  // their block in the direct pass:
   std::vector<double> slot_volume, slot_energy;
   std::vector<Eigen::Vector3d> slot_d;
   std::vector<std::uint8_t> slot_type;
   std::vector<detail::GrainPartial> partial;
+  std::vector<std::uint32_t> outward_flags;   // per grain: kernel flags of its row's pairs leaving its block
 };
 
 /// Evaluates `state` under `model` using the neighbour list `nl` (built for this N, interaction range ≥
