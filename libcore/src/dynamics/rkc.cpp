@@ -19,7 +19,7 @@ void check_stages(int s) {
                                 std::to_string(kRkcMinStages) + ", " + std::to_string(kRkcMaxStages) + "]");
 }
 
-void check_rates(const State& x, const StateRates& r) {
+void check_stage_rates(const State& x, const StateRates& r) {
   if (r.s_dot.size() != x.size() || r.omega.size() != x.size())
     throw std::invalid_argument("RkcIntegrator: rates for " + std::to_string(r.s_dot.size()) + " grains, state has " +
                                 std::to_string(x.size()));
@@ -170,7 +170,7 @@ void RkcIntegrator::step(State& x, double dt, const RateFunction& rates) {
   resize(d_cur_, n);
 
   rates(x, f0_);
-  check_rates(x, f0_);
+  check_stage_rates(x, f0_);
   // δ_0 = 0, δ_1 = μ̃_1 Δt F_0.
   const double m1 = k.mu_tilde[1] * dt;
 #pragma omp parallel for schedule(static) if (ni >= kParallelMinGrains)
@@ -187,7 +187,7 @@ void RkcIntegrator::step(State& x, double dt, const RateFunction& rates) {
   for (int j = 2; j <= k.stages; ++j) {
     apply_increment_impl(x, d_prev_, k.c[j - 1] * dt, j - 1, stage_);
     rates(stage_, fj_);
-    check_rates(x, fj_);
+    check_stage_rates(x, fj_);
     const double mu = k.mu[j], nu = k.nu[j], mt = k.mu_tilde[j] * dt, gt = k.gamma_tilde[j] * dt;
 #pragma omp parallel for schedule(static) if (ni >= kParallelMinGrains)
     for (std::int64_t i = 0; i < ni; ++i) {
