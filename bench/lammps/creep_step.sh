@@ -10,14 +10,16 @@ repeat=${2:-3}
 here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-mpi="mpiexec --oversubscribe"
+# No --oversubscribe: it unbinds the ranks from the cores and lets idle ranks yield (2 ranks then ran 2x
+# slower on 2 free cores). Needs 2 cores.
+mpi="mpiexec"
 [ "$(id -u)" = 0 ] && mpi="$mpi --allow-run-as-root"
 "$bin/creepkit-export" "$here/../../data/packings/oct_n4096_p1e-4_s4096.h5" --format lammps-data -o "$work/r1.data" > /dev/null
 for r in 2 4; do /usr/bin/python3 "$here/replicate_data.py" "$work/r1.data" "$work/r$r.data" $r; done
 echo "| N | ranks | per creep step (13 evaluations) [ms] | per evaluation [ms] | grain-steps/s | peak memory [MB] | per grain [kB] |"
 echo "|---:|---:|---:|---:|---:|---:|---:|"
 for r in 1 2 4; do
-  steps=$((r == 4 ? 1 : 3))
+  steps=$((r == 1 ? 10 : (r == 2 ? 4 : 2)))
   for np in 1 2; do
     : > "$work/times"
     for k in $(seq "$repeat"); do

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #ifndef CREEPKIT_MPIEXEC
@@ -25,7 +26,9 @@ bool started_by_mpi_launcher() {
 void relaunch_under_mpiexec(int ranks, int argc, char** argv) {
   std::vector<std::string> args = {CREEPKIT_MPIEXEC, "-n", std::to_string(ranks)};
   if (::geteuid() == 0) args.emplace_back("--allow-run-as-root");
-  args.emplace_back("--oversubscribe");
+  // More ranks than cores needs Open MPI's --oversubscribe, which also turns off binding ranks to cores
+  // and makes idle ranks yield: measured 2.0x slower for 2 ranks on 2 free cores, so only when needed.
+  if (ranks > static_cast<int>(std::thread::hardware_concurrency())) args.emplace_back("--oversubscribe");
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
   args.push_back(ec ? std::string(argv[0]) : self.string());
