@@ -13,7 +13,9 @@ while [ "$k" -lt "$repeats" ]; do
   if [ "$ranks" -eq 1 ]; then
     OMP_NUM_THREADS=1 "$lmp" -in "$deck" -var data "$data" -var steps "$steps" -log none > "$log"
   else
-    OMP_NUM_THREADS=1 mpirun --allow-run-as-root --oversubscribe -np "$ranks" -x OMP_NUM_THREADS \
+    # No --oversubscribe: it unbinds the ranks from the cores and lets idle ranks yield (2 ranks then ran
+    # no faster than 1 on 2 free cores). RANKS must not exceed the cores.
+    OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np "$ranks" -x OMP_NUM_THREADS \
       "$lmp" -in "$deck" -var data "$data" -var steps "$steps" -log none > "$log"
   fi
   # The second "Loop time" line and the second "Pair |" line belong to run STEPS.
