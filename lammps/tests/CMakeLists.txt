@@ -238,3 +238,24 @@ foreach(_route IN ITEMS data dump restart.data restart.dump)
   set_tests_properties(LammpsImport.ImportedPackingEqualsTheOriginal_${_name} PROPERTIES
                        FIXTURES_REQUIRED lammps_import_${_name} LABELS lammps)
 endforeach()
+
+# A run may switch engines at a resume: the built-in engine stops at step 25, LAMMPS on 2 ranks resumes
+# from its checkpoint, and the trajectory equals the built-in engine's uninterrupted one to 1e-9.
+set(_out ${_work}/backend_switch.h5)
+add_test(NAME LammpsBackend.BuiltinStopsAtStep25_switch
+         COMMAND ${CMAKE_COMMAND} -DOUT=${_out} -DEXIT=3 "-DEXPECT=stopped at step 25" -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/run_creep.cmake -- $<TARGET_FILE:creepkit-creep> ${_backend_packing}
+                 -o ${_out} ${_heun_args} --stop-at-step 25)
+set_tests_properties(LammpsBackend.BuiltinStopsAtStep25_switch PROPERTIES FIXTURES_SETUP backend_switch_stopped
+                     LABELS lammps ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME LammpsBackend.LammpsResumesTheBuiltinCheckpoint_switch
+         COMMAND ${CMAKE_COMMAND} -DOUT=${_out} -DRESUME=1 "-DEXPECT=LAMMPS backend on 2 MPI ranks" -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/run_creep.cmake -- $<TARGET_FILE:creepkit-creep> ${_backend_packing}
+                 -o ${_out} ${_heun_args} --backend lammps --ranks 2 --resume)
+set_tests_properties(LammpsBackend.LammpsResumesTheBuiltinCheckpoint_switch PROPERTIES
+                     FIXTURES_REQUIRED backend_switch_stopped FIXTURES_SETUP backend_switch_resumed LABELS lammps
+                     PROCESSORS 2 ENVIRONMENT "OMP_NUM_THREADS=1")
+add_test(NAME LammpsBackend.SwitchedRunEqualsTheBuiltinEngine
+         COMMAND creepkit_lammps_compare_trajectories ${_work}/backend_heun_builtin.h5 ${_out} ${CREEPKIT_BACKEND_TOLERANCE})
+set_tests_properties(LammpsBackend.SwitchedRunEqualsTheBuiltinEngine PROPERTIES
+                     FIXTURES_REQUIRED "backend_heun_ref;backend_switch_resumed" LABELS lammps)
