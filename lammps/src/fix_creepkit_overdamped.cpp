@@ -1,5 +1,6 @@
 #include "creepkit/lammps/fix_creepkit_overdamped.hpp"
 
+#include "creepkit/core/dynamics/creep_loop.hpp"
 #include "creepkit/core/format.hpp"
 #include "creepkit/core/orientation.hpp"
 #include "creepkit/core/strain.hpp"
@@ -249,7 +250,7 @@ void FixCreepkitOverdamped::final_integrate() {
 void FixCreepkitOverdamped::advance_stage(const Eigen::Matrix3d& g_dot) {
   if (stage_ == 0) {  // this evaluation was at X_0: a step starts
     h_ = dt_;
-    landing_ = time_ + dt_ >= t_event_ - 1e-9 * dt_;
+    landing_ = core::plan_steps(time_, dt_, t_event_, 1).lands;  // the shared landing rule (creep_loop.hpp)
     if (landing_) h_ = t_event_ - time_;
     if (!(h_ > 0.0)) fail("step size " + num12(h_) + " at t = " + num12(time_) + " (event time " + num12(t_event_) + ")");
   }

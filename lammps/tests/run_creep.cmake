@@ -2,16 +2,7 @@
 # RESUME is set), runs the command given after "--", and fails unless its exit status is EXIT (default 0)
 # and, with EXPECT, its output matches that regular expression.
 #   cmake -DOUT=TRAJ.h5 [-DEXIT=N] [-DRESUME=1] [-DEXPECT=REGEX] -P run_creep.cmake -- COMMAND ARGS...
-set(COMMAND "")
-set(_after OFF)
-math(EXPR _last "${CMAKE_ARGC} - 1")
-foreach(_k RANGE ${_last})
-  if(_after)
-    list(APPEND COMMAND "${CMAKE_ARGV${_k}}")
-  elseif(CMAKE_ARGV${_k} STREQUAL "--")
-    set(_after ON)
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/command_after_dashes.cmake)
 if(NOT COMMAND)
   message(FATAL_ERROR "usage: cmake -DOUT=TRAJ.h5 [-DEXIT=N] [-DRESUME=1] -P run_creep.cmake -- COMMAND ARGS...")
 endif()

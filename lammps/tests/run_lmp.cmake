@@ -2,16 +2,7 @@
 # after "--", fails on a non-zero exit status, and checks that LAMMPS ran on NPROCS ranks (its "MPI processor
 # grid" line), so that a 2-rank test cannot pass as a serial one.
 #   cmake -DOUT=PREFIX -DNPROCS=N -P run_lmp.cmake -- COMMAND ARGS...
-set(COMMAND "")
-set(_after OFF)
-math(EXPR _last "${CMAKE_ARGC} - 1")
-foreach(_k RANGE ${_last})
-  if(_after)
-    list(APPEND COMMAND "${CMAKE_ARGV${_k}}")
-  elseif(CMAKE_ARGV${_k} STREQUAL "--")
-    set(_after ON)
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/command_after_dashes.cmake)
 if(NOT COMMAND)
   message(FATAL_ERROR "usage: cmake -DOUT=PREFIX -DNPROCS=N -P run_lmp.cmake -- COMMAND ARGS...")
 endif()
