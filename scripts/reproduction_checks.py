@@ -3,7 +3,7 @@
 creepkit-study run of data/paper.ini or data/paper-dc0.01.ini (docs/reproduction.md).
 
     reproduction_checks.py OUTDIR [--main p1e-4] [--other p2e-5] [--shown 4e-7] [--extra GROUP ...]
-                          [--compare GROUP_A:GROUP_B ...] [--json OUT.json] [--markdown OUT.md]
+                          [--compare GROUP_A:GROUP_B ...] [--until X] [--json OUT.json] [--markdown OUT.md]
 
 Reads OUTDIR/summary.json (run status, kinds), OUTDIR/GROUP/tau1.json, OUTDIR/GROUP/fit.json and, per run,
 uniform.h5 (/macro: gamma, eps_v, eps_xx, eps_transverse against time), log.h5 (mean rates at t_mid) and
@@ -122,8 +122,9 @@ def mean_curve(runs, tau1, key, x):
 
 
 class Checks:
-    def __init__(self, outdir, main, other, shown, extra=(), compare=()):
+    def __init__(self, outdir, main, other, shown, extra=(), compare=(), until=None):
         self.outdir = outdir
+        self.until = until  # result 2 judged up to this t/tau_1 (None: the common end of the runs)
         self.extra = list(extra)
         self.compare = list(compare)
         self.summary = load_json(os.path.join(outdir, "summary.json"))
@@ -204,16 +205,24 @@ class Checks:
     def c2_c3_strain(self, group):
         runs, tau1 = self.group_runs(group), self.tau1(group)
         controls = self.group_runs(group, "control")
-        x = np.logspace(-3, 2, 121)
+        # Judged to the common end of the runs (100 tau_1 in a study that stops there): 24 points per decade
+        # of t/tau_1 from 1e-3, so a 100 tau_1 study is judged on the same 121 points as before.
+        x_end = min([r.macro()["time"][-1] / tau1 for r in runs + controls] or [100.0])
+        x_end = min(x_end, self.until) if self.until else x_end
+        x = np.logspace(-3, math.log10(x_end), 1 + int(round(24 * (math.log10(x_end) + 3))))
         per2, per3, ok2, ok3 = {}, {}, True, True
-        ctrl = abs(mean_curve(controls, tau1, "eps_v", [100])[0]) if controls else float("nan")
+        ctrl = abs(mean_curve(controls, tau1, "eps_v", [x_end])[0]) if controls else float("nan")
         for s, rs in self.by_sigma(runs).items():
             ev = mean_curve(rs, tau1, "eps_v", x)
             k = int(np.argmin(ev))
             rise = ev[-1] - ev[k]
+            k100 = int(np.argmin(ev[x <= 100 * (1 + 1e-9)]))
+            ev100 = mean_curve(rs, tau1, "eps_v", [100])[0]
             per2[s] = {"eps_v_min": ev[k], "t_min_over_tau1": x[k], "rise_after_min": rise,
                        "rise_over_abs_min": rise / abs(ev[k]) if ev[k] != 0 else float("nan"),
-                       "eps_v_100": ev[-1]}
+                       "t_end_over_tau1": x_end, "eps_v_end": ev[-1], "eps_v_100": ev100,
+                       "rise_within_100_over_abs_min": (ev100 - ev[k100]) / abs(ev[k100]) if ev[k100] != 0
+                       else float("nan")}
             ok2 = ok2 and ev[k] < 0 and x[k] <= 50 and rise >= 0.05 * abs(ev[k]) and (
                 not math.isfinite(ctrl) or rise > 10 * ctrl)
             pts = [0.01, 0.1, 1, 10, 20, 100]
@@ -224,9 +233,9 @@ class Checks:
             per3[s]["transverse_20"] = etr[4]
             ok3 = ok3 and abs(etr[0] / exx[0]) < 0.1 and etr[-1] > 0 and etr[-1] > etr[4]
         self.add(2, f"eps_v in {group}: compaction, then dilation", ok2 and bool(per2),
-                 {"per_sigma": per2, "control_abs_eps_v_100": ctrl},
-                 "packing-mean eps_v has a negative minimum at t <= 50 tau_1 and rises after it by >= 5% of "
-                 "|minimum| and by > 10x the control's |eps_v(100 tau_1)|")
+                 {"per_sigma": per2, "control_abs_eps_v_end": ctrl},
+                 "packing-mean eps_v has a negative minimum at t <= 50 tau_1 and rises after it, by the end of the "
+                 "runs, by >= 5% of |minimum| and by > 10x the control's |eps_v| at the end")
         self.add(3, f"strain partition in {group}: axial early, transverse tensile and growing later",
                  ok3 and bool(per3), {"per_sigma": per3},
                  "|E_yy+E_zz|/|E_xx| < 0.1 at 0.01 tau_1; E_yy+E_zz > 0 at 100 tau_1 and larger than at 20 tau_1")
@@ -417,7 +426,7 @@ class Checks:
         extra = {"controls": self.controls(), "dt_check_and_sensitivity": self.dt_and_sensitivity(),
                  "plasticity": self.plasticity()}
         if self.group_runs(self.other):
-            sub = Checks(self.outdir, self.other, self.main, None)
+            sub = Checks(self.outdir, self.other, self.main, None, until=self.until)
             sub.shown = max(r.sigma for r in self.group_runs(self.other))
             sub.c1_gamma(self.other)
             sub.c2_c3_strain(self.other)
@@ -426,7 +435,7 @@ class Checks:
         for g in self.extra:
             if not self.group_runs(g):
                 continue
-            sub = Checks(self.outdir, g, self.main, None)
+            sub = Checks(self.outdir, g, self.main, None, until=self.until)
             sub.c1_gamma(g)
             sub.c2_c3_strain(g)
             extra["extra_groups"][g] = sub.results
@@ -472,6 +481,8 @@ def main(argv=None):
                    help="also judge results 1-3 and the contact changes of this group (repeatable)")
     p.add_argument("--compare", action="append", default=[], metavar="A:B",
                    help="compare group A's runs with group B's (same packing and sigma_ext, equal t/tau_1; repeatable)")
+    p.add_argument("--until", type=float, metavar="X",
+                   help="judge result 2 (the dilation) up to t = X tau_1 (default: the common end of the runs)")
     p.add_argument("--json", help="write the full report (every number) here")
     p.add_argument("--markdown", help="write the verdict table here")
     a = p.parse_args(argv)
@@ -483,7 +494,7 @@ def main(argv=None):
         if c.count(":") != 1 or not all(c.split(":")):
             p.error(f"--compare {c}: expected GROUP_A:GROUP_B")
         pairs.append(tuple(c.split(":")))
-    rep = finite_or_none(Checks(a.outdir, a.main, a.other, a.shown, a.extra, pairs).run_all())
+    rep = finite_or_none(Checks(a.outdir, a.main, a.other, a.shown, a.extra, pairs, a.until).run_all())
     text = json.dumps(rep, indent=1, allow_nan=False)
     if a.json:
         tmp = a.json + ".tmp"

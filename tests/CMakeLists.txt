@@ -43,9 +43,10 @@ function(creepkit_test_exe name dir label)
     target_link_options(${name} PRIVATE "LINKER:--whole-archive" ${_first} "LINKER:--no-whole-archive")
   endif()
   if(CREEPKIT_SANITIZE)
-    # One process per program (a sanitized start is slow); test_core, the longest, as 3 shards started first.
+    # One process per program (a sanitized start is slow); test_core and test_io, the longest, as 3 shards
+    # each, started first.
     set(_shards 1)
-    if(name STREQUAL "test_core")
+    if(name STREQUAL "test_core" OR name STREQUAL "test_io")
       set(_shards 3)
     endif()
     if(_shards EQUAL 1)

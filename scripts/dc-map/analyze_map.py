@@ -191,7 +191,7 @@ def verdicts(view, groups):
     spec.loader.exec_module(m)
     out = {}
     for g in groups:
-        c = m.Checks(view, g, None, 4e-7)
+        c = m.Checks(view, g, None, 4e-7, until=100)  # the map judges result 2 within 100 tau_1
         c.c1_gamma(g)
         c.c2_c3_strain(g)
         c.c7_rates(g)
