@@ -141,6 +141,12 @@ add_test(NAME python_dc_map COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_S
 set_tests_properties(python_dc_map PROPERTIES LABELS python TIMEOUT 900
                      ENVIRONMENT "MPLBACKEND=Agg;HDF5_USE_FILE_LOCKING=FALSE")
 
+# --- the verdict checks of docs/reproduction.md (scripts/reproduction_checks.py, reproduction_side_by_side.py) ---
+add_test(NAME python_reproduction_checks
+         COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_reproduction_checks.py)
+set_tests_properties(python_reproduction_checks PROPERTIES LABELS python TIMEOUT 900
+                     ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
+
 # --- the Python module creepkit (python/, docs/python.md): pytest suites, numbers against creepkit-analyze ---
 if(TARGET creepkit_python AND TARGET creepkit-analyze AND TARGET creepkit-creep)
   set(_work ${CMAKE_CURRENT_BINARY_DIR}/python_module)

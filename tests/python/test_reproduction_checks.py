@@ -1,0 +1,132 @@
+#!/usr/bin/python3
+"""Tests of the dilation check of scripts/reproduction_checks.py (result 2, judged to the common end of the
+runs or to --until) and of scripts/reproduction_side_by_side.py, on a synthetic study directory written
+with h5py: eps_v(t) = -1e-6 + 1e-8 ln²(t / 5 tau_1), whose minimum is at 5 tau_1 and whose rise after it
+by t = X tau_1 is 1e-8 ln²(X/5) / 1e-6, known in closed form.
+
+Run: /usr/bin/python3 -W ignore tests/python/test_reproduction_checks.py   (unittest)
+"""
+import importlib.util
+import json
+import math
+import os
+import sys
+import tempfile
+import unittest
+
+import h5py
+import numpy as np
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+TAU1 = 10.0  # [t_0]
+
+
+def load(path, name):
+    spec = importlib.util.spec_from_file_location(name, os.path.join(ROOT, path))
+    m = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(m)
+    return m
+
+
+checks = load("scripts/reproduction_checks.py", "reproduction_checks")
+side = load("scripts/reproduction_side_by_side.py", "reproduction_side_by_side")
+
+
+def eps_v(x):
+    return -1e-6 + 1e-8 * np.log(x / 5.0) ** 2
+
+
+def rise(x_end):
+    return 1e-8 * math.log(x_end / 5.0) ** 2 / 1e-6
+
+
+def write_study(root, x_end, sigmas=(1e-7, 2e-7)):
+    """One group "g": a main run per sigma_ext (eps_v scaled by sigma_ext/1e-7), dense log-spaced /macro."""
+    rows = []
+    x = np.logspace(-4, math.log10(x_end), 4000)
+    for s in sigmas:
+        name = f"sigma{s:g}"
+        os.makedirs(os.path.join(root, "g", name))
+        k = s / 1e-7
+        with h5py.File(os.path.join(root, "g", name, "uniform.h5"), "w") as f:
+            f["macro/time"] = x * TAU1
+            f["macro/eps_v"] = k * eps_v(x)
+            f["macro/gamma"] = k * 1e-4 * np.log1p(x)
+            f["macro/eps_xx"] = -k * 1e-4 * np.log1p(x)
+            f["macro/eps_transverse"] = k * 1e-4 * np.log1p(x) * x / (1.0 + x)
+        rows.append({"group": "g", "kind": "main", "run": name, "status": "done", "sigma_ext": s, "packing": "p1"})
+    with open(os.path.join(root, "summary.json"), "w") as f:
+        json.dump({"rows": rows, "description": "synthetic"}, f)
+    with open(os.path.join(root, "g", "tau1.json"), "w") as f:
+        json.dump({"tau1": TAU1}, f)
+
+
+class DilationWindow(unittest.TestCase):
+    def judge(self, x_end, until=None):
+        with tempfile.TemporaryDirectory() as d:
+            write_study(d, x_end)
+            c = checks.Checks(d, "g", None, None, until=until)
+            c.c2_c3_strain("g")
+            return c.results[0]
+
+    def test_judged_to_the_end_of_the_runs(self):
+        r = self.judge(1000.0)
+        self.assertTrue(r["reproduced"])
+        for s, v in r["numbers"]["per_sigma"].items():
+            k = s / 1e-7
+            self.assertAlmostEqual(v["t_end_over_tau1"], 1000.0, places=6)
+            self.assertLess(abs(v["t_min_over_tau1"] / 5.0 - 1.0), 0.05)  # the grid's 1/24 decade
+            self.assertAlmostEqual(v["eps_v_min"] / (-1e-6 * k), 1.0, places=4)
+            self.assertAlmostEqual(v["rise_over_abs_min"], rise(1000.0), delta=1e-3 * rise(1000.0))
+            self.assertAlmostEqual(v["rise_within_100_over_abs_min"], rise(100.0), delta=1e-3 * rise(100.0))
+            self.assertAlmostEqual(v["eps_v_100"] / (k * eps_v(100.0)), 1.0, places=5)
+
+    def test_until_cuts_the_window(self):
+        r = self.judge(1000.0, until=100.0)
+        v = r["numbers"]["per_sigma"][1e-7]
+        self.assertAlmostEqual(v["t_end_over_tau1"], 100.0, places=9)
+        self.assertAlmostEqual(v["rise_over_abs_min"], rise(100.0), delta=1e-3 * rise(100.0))
+        self.assertTrue(r["reproduced"])  # 9.0% >= 5%
+        r = self.judge(1000.0, until=10.0)  # 0.48% < 5%
+        self.assertAlmostEqual(r["numbers"]["per_sigma"][1e-7]["rise_over_abs_min"], rise(10.0),
+                               delta=2e-2 * rise(10.0))
+        self.assertFalse(r["reproduced"])
+
+    def test_a_study_that_ends_at_100_tau1_is_judged_on_the_old_121_points(self):
+        with tempfile.TemporaryDirectory() as d:
+            write_study(d, 100.0)
+            c = checks.Checks(d, "g", None, None)
+            c.c2_c3_strain("g")
+            v = c.results[0]["numbers"]["per_sigma"][1e-7]
+            x = np.logspace(-3, 2, 121)
+            k = int(np.argmin(eps_v(x)))
+            self.assertAlmostEqual(v["t_min_over_tau1"], x[k], places=9)
+            self.assertAlmostEqual(v["rise_over_abs_min"], rise(100.0), delta=1e-3 * rise(100.0))
+
+
+class SideBySide(unittest.TestCase):
+    def test_rows_carry_each_studys_verdict_and_numbers(self):
+        with tempfile.TemporaryDirectory() as d:
+            write_study(d, 1000.0)
+            a = checks.Checks(d, "g", None, None, until=10.0)
+            a.c2_c3_strain("g")
+            b = checks.Checks(d, "g", None, None)
+            b.c2_c3_strain("g")
+            text = side.table({"results": a.results}, "A", {"results": b.results}, "B")
+        lines = text.splitlines()
+        self.assertEqual(lines[0], "| # | result | A | B |")
+        self.assertEqual(len(lines), 10)  # header, rule, eight results
+        row2 = lines[3]
+        self.assertTrue(row2.startswith("| 2 |"))
+        cells = [c.strip() for c in row2[1:-1].split(" | ")]  # "\\|" inside a cell is not a separator
+        self.assertTrue(cells[2].startswith("**no**"))
+        self.assertIn("by 10 τ_1", cells[2])
+        self.assertTrue(cells[3].startswith("yes"))
+        self.assertIn(f"{100 * rise(1000.0):.2g}% of", cells[3])
+        self.assertIn(f"({100 * rise(100.0):.2g}% within 100 τ_1)", cells[3])
+        self.assertIn("| 1 |", lines[2])
+        self.assertEqual(lines[2][1:-1].split(" | ")[2].strip(), "—")  # result 1 was checked by neither
+
+
+if __name__ == "__main__":
+    unittest.main()
