@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
 
 namespace creepkit::app {
@@ -34,23 +35,21 @@ class Progress {
 
 // The options as the analysis takes them; a bad value is reported by its command-line flag.
 analysis::TrajectoryAnalysisOptions analysis_options(const AnalyzeOptions& o) {
-  if (o.neighbors != "contacts" && o.neighbors != "cutoff")
-    throw std::invalid_argument("--neighbors " + o.neighbors + ": must be contacts or cutoff");
+  const std::optional<analysis::NeighborSource> neighbors = analysis::neighbor_source_from(o.neighbors);
+  if (!neighbors) throw std::invalid_argument("--neighbors " + o.neighbors + ": must be contacts or cutoff");
   if (o.neighbors == "cutoff" && !(o.cutoff > 0.0))
     throw std::invalid_argument("--neighbors cutoff needs --cutoff R > 0 [d_p]");
-  if (o.correlation != "fft" && o.correlation != "direct" && o.correlation != "none")
-    throw std::invalid_argument("--correlation " + o.correlation + ": must be fft, direct or none");
+  const std::optional<analysis::CorrelationEstimator> correlation = analysis::correlation_estimator_from(o.correlation);
+  if (!correlation) throw std::invalid_argument("--correlation " + o.correlation + ": must be fft, direct or none");
   if (!(o.bin_width > 0.0)) throw std::invalid_argument("--bin-width must be > 0 [d_p]");
   if (!(o.grid_spacing > 0.0)) throw std::invalid_argument("--grid-spacing must be > 0 [d_p]");
   if (o.r_direct < 0.0) throw std::invalid_argument("--r-direct must be >= 0 [d_p]");
   if (o.r_max < 0.0) throw std::invalid_argument("--rmax must be >= 0 [d_p] (0 = automatic)");
   if (o.pdf_bins < 3) throw std::invalid_argument("--pdf-bins must be >= 3");
   analysis::TrajectoryAnalysisOptions a;
-  a.neighbors = o.neighbors == "contacts" ? analysis::NeighborSource::kContacts : analysis::NeighborSource::kCutoff;
+  a.neighbors = *neighbors;
   a.cutoff = o.cutoff;
-  a.correlation = o.correlation == "fft"      ? analysis::CorrelationEstimator::kFft
-                  : o.correlation == "direct" ? analysis::CorrelationEstimator::kDirect
-                                              : analysis::CorrelationEstimator::kNone;
+  a.correlation = *correlation;
   a.grid_spacing = o.grid_spacing;
   a.bin_width = o.bin_width;
   a.r_direct = o.r_direct;

@@ -8,6 +8,16 @@
 
 namespace creepkit::analysis {
 
+const char* to_string(NeighborSource source) {
+  return source == NeighborSource::kContacts ? "contacts" : "cutoff";
+}
+
+std::optional<NeighborSource> neighbor_source_from(std::string_view name) {
+  for (const NeighborSource n : {NeighborSource::kContacts, NeighborSource::kCutoff})
+    if (name == to_string(n)) return n;
+  return std::nullopt;
+}
+
 IntervalStatistics interval_statistics(const PairedFrames& frames, const AffineFitResult& fit,
                                        const IntervalOptions& options) {
   IntervalStatistics st;

@@ -82,6 +82,12 @@ const char* to_string(CorrelationEstimator estimator) {
   return "none";
 }
 
+std::optional<CorrelationEstimator> correlation_estimator_from(std::string_view name) {
+  for (const CorrelationEstimator e : {CorrelationEstimator::kFft, CorrelationEstimator::kDirect, CorrelationEstimator::kNone})
+    if (name == to_string(e)) return e;
+  return std::nullopt;
+}
+
 std::string pair_name(const FramePair& pair) {
   return "frames " + std::to_string(pair.a) + " -> " + std::to_string(pair.b);
 }

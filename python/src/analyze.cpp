@@ -97,15 +97,14 @@ struct Request {
 };
 
 analysis::TrajectoryAnalysisOptions options_of(const Request& r) {
-  if (r.neighbors != "contacts" && r.neighbors != "cutoff") bad_value("neighbors " + r.neighbors + ": must be contacts or cutoff");
-  if (r.correlation != "fft" && r.correlation != "direct" && r.correlation != "none")
-    bad_value("correlation " + r.correlation + ": must be fft, direct or none");
+  const std::optional<analysis::NeighborSource> neighbors = analysis::neighbor_source_from(r.neighbors);
+  if (!neighbors) bad_value("neighbors " + r.neighbors + ": must be contacts or cutoff");
+  const std::optional<analysis::CorrelationEstimator> correlation = analysis::correlation_estimator_from(r.correlation);
+  if (!correlation) bad_value("correlation " + r.correlation + ": must be fft, direct or none");
   analysis::TrajectoryAnalysisOptions a;
-  a.neighbors = r.neighbors == "contacts" ? analysis::NeighborSource::kContacts : analysis::NeighborSource::kCutoff;
+  a.neighbors = *neighbors;
   a.cutoff = r.cutoff;
-  a.correlation = r.correlation == "fft"      ? analysis::CorrelationEstimator::kFft
-                  : r.correlation == "direct" ? analysis::CorrelationEstimator::kDirect
-                                              : analysis::CorrelationEstimator::kNone;
+  a.correlation = *correlation;
   a.grid_spacing = r.grid_spacing;
   a.bin_width = r.bin_width;
   a.r_direct = r.r_direct;

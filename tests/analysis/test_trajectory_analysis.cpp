@@ -43,6 +43,20 @@ TrajectoryAnalysisOptions cutoff_options() {
   return o;
 }
 
+// The names the apps and the Python module take: each enumerator round-trips, and nothing else parses.
+TEST(TrajectoryAnalysis, EstimatorAndNeighbourNamesRoundTripAndNothingElseParses) {
+  for (const CorrelationEstimator e : {CorrelationEstimator::kFft, CorrelationEstimator::kDirect, CorrelationEstimator::kNone})
+    EXPECT_EQ(correlation_estimator_from(to_string(e)), e);
+  for (const NeighborSource n : {NeighborSource::kContacts, NeighborSource::kCutoff})
+    EXPECT_EQ(neighbor_source_from(to_string(n)), n);
+  EXPECT_STREQ(to_string(NeighborSource::kContacts), "contacts");
+  EXPECT_STREQ(to_string(NeighborSource::kCutoff), "cutoff");
+  for (const char* bad : {"", "FFT", "fft ", "hybrid", "contact"}) {
+    EXPECT_FALSE(correlation_estimator_from(bad).has_value()) << bad;
+    EXPECT_FALSE(neighbor_source_from(bad).has_value()) << bad;
+  }
+}
+
 TEST(TrajectoryAnalysis, EveryRowIsTheIntervalChainOfItsPair) {
   const std::vector<core::Frame> frames = creeping_frames(4);
   const std::vector<FramePair> pairs = {{0, 1}, {0, 2}, {1, 3}, {0, 3}};  // sorted by b, frame 0 starts three

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string_view>
 
 namespace creepkit::analysis {
 
@@ -24,6 +25,12 @@ enum class NeighborSource {
   kContacts,  ///< contacts stored in frame a (the paper's definition)
   kCutoff,    ///< all grains within `cutoff` of each other at t_a
 };
+
+/// "contacts" or "cutoff": the names the apps' --neighbors and the Python module's neighbors= take.
+const char* to_string(NeighborSource source);
+
+/// The inverse of to_string(NeighborSource); std::nullopt for any other text (case-sensitive).
+std::optional<NeighborSource> neighbor_source_from(std::string_view name);
 
 struct IntervalOptions {
   NeighborSource neighbors = NeighborSource::kContacts;

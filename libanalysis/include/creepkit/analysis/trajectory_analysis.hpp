@@ -38,6 +38,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace creepkit::analysis {
@@ -152,6 +153,9 @@ class TrajectoryAnalysis {
 
 /// "fft", "direct" or "none".
 const char* to_string(CorrelationEstimator estimator);
+
+/// The inverse of to_string(CorrelationEstimator); std::nullopt for any other text (case-sensitive).
+std::optional<CorrelationEstimator> correlation_estimator_from(std::string_view name);
 
 /// "frames a -> b", the name of a pair in warnings and errors.
 std::string pair_name(const FramePair& pair);
