@@ -1,0 +1,88 @@
+#!/usr/bin/python3
+"""One markdown row per finished run of a collected study (results/paper-dc0.05/README.md): the end time,
+gamma at the end, the eps_v minimum and the rise after it, and the log slope of gamma over three windows,
+read from each run's uniform_csv/macro.csv.gz (the dense macroscopic series to the end of the run).
+
+    paper_runs_table.py RESULTS_DIR [--tau1 T] [--windows 1,10,100,110,1100]
+
+RESULTS_DIR holds GROUP/RUN/uniform_csv/macro.csv.gz (scripts/collect_results.sh). Times in t_0; tau_1 from
+RESULTS_DIR/GROUP/tau1.json when it is there, else --tau1. The windows are in tau_1, as pairs (a, b):
+(1, 10), (10, 100), (110, 1100) by default; each slope is (gamma(b) - gamma(a)) / ln(b/a) / gamma(end), at
+the samples nearest a tau_1 and b tau_1. rise = (eps_v(end) - eps_v,min) / |eps_v,min| (0 when the minimum is
+the last sample).
+"""
+import argparse
+import csv
+import gzip
+import json
+import math
+import os
+
+
+def series(path):
+    with gzip.open(path, "rt") as f:
+        rows = list(csv.DictReader(f))
+    return [float(r["time"]) for r in rows], [float(r["gamma"]) for r in rows], [float(r["eps_v"]) for r in rows]
+
+
+def nearest(t, x):
+    return min(range(len(t)), key=lambda k: abs(t[k] - x))
+
+
+def sci(x, digits=4):
+    """x as m·10ⁿ with `digits` significant digits (the tables' notation)."""
+    if x == 0:
+        return "0"
+    e = math.floor(math.log10(abs(x)))
+    m = f"{x / 10 ** e:.{digits - 1}f}".replace("-", "−")
+    return f"{m}·10{superscript(e)}"
+
+
+def superscript(e):
+    return str(e).translate(str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹"))
+
+
+def row(name, path, tau1, windows):
+    t, g, ev = series(path)
+    k = min(range(len(ev)), key=lambda i: ev[i])
+    rise = (ev[-1] - ev[k]) / abs(ev[k]) if k < len(ev) - 1 and ev[k] != 0 else 0.0
+    slopes = []
+    for a, b in windows:
+        if b * tau1 > t[-1] * (1 + 1e-9):
+            slopes.append("—")
+            continue
+        ia, ib = nearest(t, a * tau1), nearest(t, b * tau1)
+        slopes.append(f"{(g[ib] - g[ia]) / math.log(t[ib] / t[ia]) / g[-1]:.3f}")
+    return (f"| {name} | {sci(t[-1], 2)} | {sci(g[-1])} | {sci(ev[k])} at {t[k]:.0f} | {rise:.3f} | "
+            f"{', '.join(slopes)} |")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("results")
+    p.add_argument("--tau1", type=float, default=900.0, help="tau_1 [t_0] where GROUP/tau1.json is missing")
+    p.add_argument("--windows", default="1,10,10,100,110,1100",
+                   help="window bounds in tau_1, in pairs a1,b1,a2,b2,... (default 1,10,10,100,110,1100)")
+    o = p.parse_args(argv)
+    w = [float(x) for x in o.windows.split(",")]
+    if len(w) % 2:
+        p.error("--windows takes pairs of bounds")
+    windows = list(zip(w[::2], w[1::2]))
+    head = ", ".join(f"{a:g}–{b:g} τ_1" for a, b in windows)
+    print("| run | t_end [t_0] | γ(end) | ε_v minimum, at t [t_0] | rise after it / \\|ε_v,min\\| | "
+          f"dγ/d ln t / γ(end): {head} |")
+    print("|---|---|---|---|---|---|")
+    for group in sorted(os.listdir(o.results)):
+        gdir = os.path.join(o.results, group)
+        if not os.path.isdir(gdir):
+            continue
+        tj = os.path.join(gdir, "tau1.json")
+        tau1 = json.load(open(tj))["tau1"] if os.path.exists(tj) else o.tau1
+        for run in sorted(os.listdir(gdir)):
+            path = os.path.join(gdir, run, "uniform_csv", "macro.csv.gz")
+            if os.path.exists(path):
+                print(row(f"{group}/{run}", path, tau1, windows))
+
+
+if __name__ == "__main__":
+    main()
