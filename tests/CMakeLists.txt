@@ -86,9 +86,12 @@ target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/libcore/src)
 creepkit_test_exe(test_core_slow core_slow slow creepkit::core creepkit::io)
 creepkit_test_exe(test_io io fast creepkit::io HDF5::HDF5)
 if(CREEPKIT_SANITIZE)
-  # libhdf5 1.10 leaks on the error paths of the corrupt fuzz inputs test_io reads (tests/fuzz/lsan.supp).
-  set_tests_properties(test_io PROPERTIES ENVIRONMENT
-                       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/lsan.supp;${CREEPKIT_ASAN_UNTRUSTED}")
+  # libhdf5 1.10 leaks on the error paths of the corrupt fuzz inputs test_io reads (tests/fuzz/lsan.supp);
+  # added to each shard's environment, which already holds its GTEST_SHARD_INDEX.
+  foreach(_k RANGE 2)
+    set_property(TEST test_io_shard${_k} APPEND PROPERTY ENVIRONMENT
+                 "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/lsan.supp" ${CREEPKIT_ASAN_UNTRUSTED})
+  endforeach()
 endif()
 creepkit_test_exe(test_analysis analysis fast creepkit::analysis)
 creepkit_test_exe(test_analysis_slow analysis_slow slow creepkit::analysis)
