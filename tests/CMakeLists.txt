@@ -150,6 +150,14 @@ add_test(NAME python_reproduction_checks
 set_tests_properties(python_reproduction_checks PROPERTIES LABELS python TIMEOUT 900
                      ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
 
+# --- scripts/permute_axes.py (a packing turned about (1,1,1): the load along another axis) ---
+if(TARGET creepkit-creep)
+  add_test(NAME python_permute_axes
+           COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_permute_axes.py)
+  set_tests_properties(python_permute_axes PROPERTIES LABELS python TIMEOUT 900
+                       ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE;CREEPKIT_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+endif()
+
 # --- the Python module creepkit (python/, docs/python.md): pytest suites, numbers against creepkit-analyze ---
 if(TARGET creepkit_python AND TARGET creepkit-analyze AND TARGET creepkit-creep)
   set(_work ${CMAKE_CURRENT_BINARY_DIR}/python_module)
