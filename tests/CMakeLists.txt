@@ -158,6 +158,10 @@ if(TARGET creepkit-creep)
                        ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE;CREEPKIT_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
 endif()
 
+# --- scripts/axes_average.py (a packing's volume response along its three axes, and their mean) ---
+add_test(NAME python_axes_average COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_axes_average.py)
+set_tests_properties(python_axes_average PROPERTIES LABELS python TIMEOUT 900 ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
+
 # --- the Python module creepkit (python/, docs/python.md): pytest suites, numbers against creepkit-analyze ---
 if(TARGET creepkit_python AND TARGET creepkit-analyze AND TARGET creepkit-creep)
   set(_work ${CMAKE_CURRENT_BINARY_DIR}/python_module)
