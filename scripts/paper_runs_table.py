@@ -5,7 +5,10 @@ read from each run's uniform_csv/macro.csv.gz (the dense macroscopic series to t
 
     paper_runs_table.py RESULTS_DIR [--tau1 T] [--windows 1,10,100,110,1100]
 
-RESULTS_DIR holds GROUP/RUN/uniform_csv/macro.csv.gz (scripts/collect_results.sh). Times in t_0; tau_1 from
+RESULTS_DIR holds GROUP/RUN/uniform_csv/macro.csv.gz (scripts/collect_results.sh) and, where it has them,
+creepkit-study's stamps state/GROUP.RUN.creep.json: steps, force evaluations (steps x the RKC2 stages of the
+command; 2 for Heun), CPU and wall seconds and peak memory of the creep step's last invocation (a run resumed
+after a stop counts only its last part; "—" without a stamp). Times in t_0; tau_1 from
 RESULTS_DIR/GROUP/tau1.json when it is there, else --tau1. The windows are in tau_1, as pairs (a, b):
 (1, 10), (10, 100), (110, 1100) by default; each slope is (gamma(b) - gamma(a)) / ln(b/a) / gamma(end), at
 the samples nearest a tau_1 and b tau_1. rise = (eps_v(end) - eps_v,min) / |eps_v,min| (0 when the minimum is
@@ -42,7 +45,20 @@ def superscript(e):
     return str(e).translate(str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹"))
 
 
-def row(name, path, tau1, windows):
+def cost(stamp):
+    """steps, evaluations, CPU s, wall s, peak MiB of a creep step's stamp, as table cells."""
+    if not os.path.exists(stamp):
+        return ["—"] * 5
+    j = json.load(open(stamp))
+    cmd = j.get("command", "").split()
+    integ = cmd[cmd.index("--integrator") + 1] if "--integrator" in cmd else "heun"
+    stages = int(integ.split(":")[1]) if integ.startswith("rkc2:") else 2
+    steps = int(j["final_step"])
+    return [f"{steps}", f"{steps * stages}", f"{j['cpu_seconds']:.0f}", f"{j['wall_seconds']:.0f}",
+            f"{j['peak_rss_mb']:.0f}"]
+
+
+def row(name, path, tau1, windows, stamp):
     t, g, ev = series(path)
     k = min(range(len(ev)), key=lambda i: ev[i])
     rise = (ev[-1] - ev[k]) / abs(ev[k]) if k < len(ev) - 1 and ev[k] != 0 else 0.0
@@ -54,7 +70,7 @@ def row(name, path, tau1, windows):
         ia, ib = nearest(t, a * tau1), nearest(t, b * tau1)
         slopes.append(f"{(g[ib] - g[ia]) / math.log(t[ib] / t[ia]) / g[-1]:.3f}")
     return (f"| {name} | {sci(t[-1], 2)} | {sci(g[-1])} | {sci(ev[k])} at {t[k]:.0f} | {rise:.3f} | "
-            f"{', '.join(slopes)} |")
+            f"{', '.join(slopes)} | {' | '.join(cost(stamp))} |")
 
 
 def main(argv=None):
@@ -70,18 +86,19 @@ def main(argv=None):
     windows = list(zip(w[::2], w[1::2]))
     head = ", ".join(f"{a:g}–{b:g} τ_1" for a, b in windows)
     print("| run | t_end [t_0] | γ(end) | ε_v minimum, at t [t_0] | rise after it / \\|ε_v,min\\| | "
-          f"dγ/d ln t / γ(end): {head} |")
-    print("|---|---|---|---|---|---|")
+          f"dγ/d ln t / γ(end): {head} | steps | evaluations | CPU [s] | wall [s] | peak [MiB] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for group in sorted(os.listdir(o.results)):
         gdir = os.path.join(o.results, group)
-        if not os.path.isdir(gdir):
+        if not os.path.isdir(gdir) or group == "state":
             continue
         tj = os.path.join(gdir, "tau1.json")
         tau1 = json.load(open(tj))["tau1"] if os.path.exists(tj) else o.tau1
         for run in sorted(os.listdir(gdir)):
             path = os.path.join(gdir, run, "uniform_csv", "macro.csv.gz")
             if os.path.exists(path):
-                print(row(f"{group}/{run}", path, tau1, windows))
+                stamp = os.path.join(o.results, "state", f"{group}.{run}.creep.json")
+                print(row(f"{group}/{run}", path, tau1, windows, stamp))
 
 
 if __name__ == "__main__":
