@@ -62,7 +62,8 @@ class Run:
         with h5py.File(os.path.join(self.dir, "intervals.h5"), "r") as f:
             return {"t_a": f["pairs/t_a"][()], "t_b": f["pairs/t_b"][()], "std": f["stats/std_eps_xx"][()],
                     "alpha": f["stats/alpha_eps_xx"][()], "xi": f["correlation/xi"][()],
-                    "xi_flag": f["correlation/xi_flag"][()],
+                    "xi_flag": f["correlation/xi_flag"][()], "r": f["correlation/r"][()],
+                    "C": f["correlation/C"][()],
                     "w_min_half": float(f["correlation"].attrs["w_min_half"])}
 
     def contact_changes(self, tau1, times=(1, 20, 100)):
@@ -99,6 +100,21 @@ class Run:
         with h5py.File(os.path.join(self.dir, "log.h5"), "r") as f:
             return {k: f[p][()] for k, p in (("t", "pairs/t_mid"), ("gamma", "stats/rate_gamma"),
                                               ("D", "stats/rate_D"), ("R", "stats/rate_R"))}
+
+
+def xi_beyond_first_peak(r, c, r_min=1.0):
+    """The first zero crossing of C(r) after its largest value over r >= r_min [d_p], by linear interpolation
+    (NaN without one). Not a criterion: beside xi, the first crossing from (0, 1), it shows whether xi is set
+    by the bins of overlapping pairs (r < d_p), which hold few pairs in a soft packing."""
+    k = [i for i in range(len(r)) if r[i] >= r_min and np.isfinite(c[i])]
+    if not k:
+        return float("nan")
+    top = max(k, key=lambda i: c[i])
+    k = [i for i in k if i >= top]
+    for a, b in zip(k, k[1:]):
+        if c[a] > 0 >= c[b]:
+            return float(r[a] + c[a] * (r[b] - r[a]) / (c[a] - c[b]))
+    return float("nan")
 
 
 def at(curve, key, t):
@@ -252,8 +268,12 @@ class Checks:
             al = {d: float(iv["alpha"][k]) for d, k in pick.items()}
             xi = {d: float(iv["xi"][k]) for d, k in pick.items()}
             flag = {d: int(iv["xi_flag"][k]) for d, k in pick.items()}
+            first = [i for i in range(len(iv["r"])) if np.isfinite(iv["C"][0][i])]
             rows.append({"packing": r.packing, "dt_over_tau1": [float(v) for v in dt], "std_eps_xx": sd,
                          "alpha": al, "xi": xi, "xi_flag": flag,
+                         "xi_beyond_first_peak": {d: xi_beyond_first_peak(iv["r"], iv["C"][k]) for d, k in pick.items()},
+                         "C_first_bin": {"r": float(iv["r"][first[0]]) if first else None,
+                                         **{d: float(iv["C"][k][first[0]]) if first else None for d, k in pick.items()}},
                          "xi_over_half_wmin": {d: xi[d] / iv["w_min_half"] for d in xi},
                          "all_dt": {"std": iv["std"].tolist(), "alpha": iv["alpha"].tolist(), "xi": iv["xi"].tolist()}})
             fs.append(max(xi.values()) / iv["w_min_half"])
@@ -270,7 +290,9 @@ class Checks:
                  "std(80) > std(10); alpha(10) > 0; alpha(80) > alpha(10)")
         self.add(6, f"C_gamma(r) in {group}: zero crossing at finite xi, xi grows with Delta t", ok6 and have,
                  {"per_packing": [{"packing": r["packing"], "xi": r["xi"], "xi_flag": r["xi_flag"],
-                                   "xi_over_half_wmin": r["xi_over_half_wmin"]} for r in rows],
+                                   "xi_over_half_wmin": r["xi_over_half_wmin"],
+                                   "xi_beyond_first_peak": r["xi_beyond_first_peak"],
+                                   "C_first_bin": r["C_first_bin"]} for r in rows],
                   "max_xi_over_half_wmin": max(fs) if fs else None},
                  "a crossing below r_max (xi_flag = 0) at Delta t = 10, 40, 80 tau_1 and xi(80) > xi(10)")
         return rows

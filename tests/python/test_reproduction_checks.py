@@ -104,6 +104,21 @@ class DilationWindow(unittest.TestCase):
             self.assertAlmostEqual(v["rise_over_abs_min"], rise(100.0), delta=1e-3 * rise(100.0))
 
 
+class XiBeyondFirstPeak(unittest.TestCase):
+    def test_a_negative_bin_below_contact_does_not_set_it(self):
+        # C = NaN below 0.75, -0.1 in the bin of overlapping pairs (0.875), a peak at 1.125, then linear
+        # to zero at 4.6: the first crossing from (0, 1) is at 0.875/1.1 = 0.795, the one after the peak 4.6.
+        r = np.arange(0.125, 8.0, 0.25)
+        c = np.where(r < 0.75, np.nan, 0.5 * (4.6 - r) / (4.6 - 1.125))
+        c[r == 0.875] = -0.1
+        self.assertAlmostEqual(checks.xi_beyond_first_peak(r, c), 4.6, places=12)
+
+    def test_no_crossing_after_the_peak_is_nan(self):
+        r = np.arange(0.125, 8.0, 0.25)
+        self.assertTrue(math.isnan(checks.xi_beyond_first_peak(r, 1.0 / (1.0 + r))))
+        self.assertTrue(math.isnan(checks.xi_beyond_first_peak(r, np.full_like(r, np.nan))))
+
+
 class SideBySide(unittest.TestCase):
     def test_rows_carry_each_studys_verdict_and_numbers(self):
         with tempfile.TemporaryDirectory() as d:
