@@ -17,6 +17,8 @@ import os
 def g(x, digits=3):
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return "—"
+    if 10 ** digits <= abs(x) < 1e6:
+        return f"{x:.0f}"  # 100, 1100: no exponent for a time in tau_1
     return f"{x:.{digits}g}"
 
 
@@ -103,6 +105,8 @@ def cell(res):
         return "—"
     if not judged(res):
         return "not judged (no finished run or no group fit)"
+    if res["result"] == 8 and res["numbers"].get("slope_ratio_main_over_other") is None:
+        return f"not judged (needs both pressures): {NUMBERS[8](res['numbers'])}"
     return f"{'yes' if res['reproduced'] else '**no**'}: {NUMBERS[res['result']](res['numbers'])}"
 
 

@@ -140,6 +140,11 @@ class SideBySide(unittest.TestCase):
         self.assertIn(f"{100 * rise(1000.0):.2g}% of", cells[3])
         self.assertIn(f"({100 * rise(100.0):.2g}% within 100 τ_1)", cells[3])
         self.assertIn("| 1 |", lines[2])
+        self.assertEqual(side.g(1100.0, 2), "1100")
+        self.assertEqual(side.g(0.0523, 2), "0.052")
+        r8 = {"result": 8, "reproduced": False, "title": "S", "numbers": {
+            "per_group": {"p1e-4": {"a_over_sigma": {1e-7: 31.0}, "min_r2": 0.99}}, "slope_ratio_main_over_other": None}}
+        self.assertTrue(side.cell(r8).startswith("not judged (needs both pressures)"))
         self.assertEqual(lines[2][1:-1].split(" | ")[2].strip(), "—")  # result 1 was checked by neither
 
 
