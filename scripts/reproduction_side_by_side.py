@@ -82,7 +82,7 @@ def r7(n):
 
 def r8(n):
     pg = n.get("per_group", {})
-    parts = [f"{k}: a/σ_ext {span(list(v.get('a_over_sigma', {}).values()))}, R² ≥ {g(v.get('min_r2'))}"
+    parts = [f"{k}: a/σ_ext {span(list(v.get('a_over_sigma', {}).values()))}, R² ≥ {g(v.get('min_r2'), 5)}"
              for k, v in pg.items()]
     return "; ".join(parts) + f"; slope ratio {g(n.get('slope_ratio_main_over_other'), 2)}"
 
