@@ -189,6 +189,7 @@ void TrajectoryAnalysis::correlate(const FramePair& fp, const IntervalAnalyzer::
     cr = fft_->compute(pf.cell_a, pf.su_a, fit.gamma, fit.valid);
   }
   row.C = cr.C;
+  row.C_pair_count = cr.pair_count;
 }
 
 TrajectoryAnalysisResult TrajectoryAnalysis::finish() {
@@ -233,11 +234,13 @@ void TrajectoryAnalysis::correlation_on_common_bins() {
   result_.r_direct = options_.correlation == CorrelationEstimator::kFft ? options_.r_direct : result_.r_limit;
   result_.r.assign(nb, 0.0);
   result_.C.assign(P * nb, kNoValue);
+  result_.C_pair_count.assign(P * nb, kNoValue);
   for (int b = 0; b < B; ++b) result_.r[static_cast<std::size_t>(b)] = options_.bin_width * (b + 0.5);
   for (std::size_t k = 0; k < P; ++k) {
     const PairRow& row = result_.rows[k];
     if (row.C.size() < nb) continue;
     std::copy(row.C.begin(), row.C.begin() + B, result_.C.begin() + static_cast<long>(k * nb));
+    std::copy(row.C_pair_count.begin(), row.C_pair_count.begin() + B, result_.C_pair_count.begin() + static_cast<long>(k * nb));
     const CorrelationLength cl =
         correlation_length(result_.r, std::span<const double>(result_.C.data() + k * nb, nb), result_.r_limit);
     result_.xi[k] = cl.xi;

@@ -216,6 +216,7 @@ py::object correlation_group(const TrajectoryAnalysisResult& res) {
   py::dict d;
   d["r"] = to_numpy(std::vector<double>(res.r));
   d["C"] = to_numpy(std::vector<double>(res.C), {static_cast<py::ssize_t>(res.rows.size()), res.common_bins});
+  d["pair_count"] = to_numpy(std::vector<double>(res.C_pair_count), {static_cast<py::ssize_t>(res.rows.size()), res.common_bins});
   d["xi"] = to_numpy(std::vector<double>(res.xi));
   d["xi_flag"] = to_numpy(std::vector<std::uint8_t>(res.xi_flag));
   d["estimator"] = analysis::to_string(res.correlation);

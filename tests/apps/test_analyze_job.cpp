@@ -17,9 +17,11 @@
 
 #include <Eigen/Dense>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -36,6 +38,7 @@ struct Synthetic {
   core::Cell cell0;
   std::vector<Vector3d> s;  // lattice coordinates (frame 0 and every frame: affine motion keeps s)
   std::vector<Matrix3d> F;  // F_f: h_f = F_f h_0
+  std::vector<std::vector<Vector3d>> s_of_frame;  // if set: lattice coordinates of each frame (non-affine motion)
 };
 
 Synthetic make_synthetic(int frames) {
@@ -78,7 +81,8 @@ void write_trajectory(const Synthetic& x, const fs::path& path) {
     for (std::size_t i = 0; i < x.s.size(); ++i) {
       // Store grains in reverse id order: the analysis must sort by id.
       const std::size_t k = x.s.size() - 1 - i;
-      fr.position.push_back(fr.cell.to_cartesian(x.s[k]));
+      const Vector3d& sk = x.s_of_frame.empty() ? x.s[k] : x.s_of_frame[f][k];
+      fr.position.push_back(fr.cell.to_cartesian(sk));
       fr.id.push_back(static_cast<std::int64_t>(k) + 10);
       fr.orientation.push_back(Eigen::Quaterniond::Identity());
     }
@@ -204,6 +208,60 @@ TEST(AnalyzeJob, FieldWithoutVarianceGivesNaNCorrelationAndAWarning) {
   const auto C = io::read_double_dataset(o.output, "/correlation/C");
   ASSERT_GT(C.size(), 0);
   for (double c : C.data) EXPECT_TRUE(std::isnan(c));
+}
+
+TEST(AnalyzeJob, CorrelationPairsPerBinAreTheOrderedPairsAtTheirMinimumImageDistance) {
+  // A non-affine step: C_γ is defined, and /correlation/pair_count (and the CSV) must give, per bin, the number
+  // of ordered pairs (i, j), i ≠ j, whose separation at t_a lies in the bin: counted here over the 27
+  // nearest images, independently of the estimator's pair search.
+  const fs::path dir = creepkit::test::scratch_dir("analyze");
+  Synthetic x = make_synthetic(2);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-0.004, 0.004);
+  x.s_of_frame = {x.s, x.s};
+  for (Vector3d& s : x.s_of_frame[1]) s += creepkit::test::draw_vector3(u, rng);
+  write_trajectory(x, dir / "wobble.h5");
+  app::AnalyzeOptions o;
+  o.input = dir / "wobble.h5";
+  o.output = dir / "wobble_out.h5";
+  o.csv_dir = dir / "wobble_csv";
+  o.neighbors = "cutoff";
+  o.cutoff = 1.3;
+  o.correlation = "direct";
+  o.quiet = true;
+  app::run_analyze(o);
+  const auto r = io::read_double_dataset(o.output, "/correlation/r");
+  const auto pairs = io::read_double_dataset(o.output, "/correlation/pair_count");
+  const auto C = io::read_double_dataset(o.output, "/correlation/C");
+  const auto B = static_cast<std::size_t>(r.size());
+  ASSERT_EQ(pairs.dims, (std::vector<std::int64_t>{1, static_cast<std::int64_t>(B)}));
+  const double width = r.data[1] - r.data[0];
+  std::vector<double> want(B, 0.0);
+  const core::Cell cell = core::Cell::from_h(x.F[0] * x.cell0.h());
+  for (std::size_t i = 0; i < x.s.size(); ++i)
+    for (std::size_t j = 0; j < x.s.size(); ++j) {
+      if (i == j) continue;
+      double d = std::numeric_limits<double>::infinity();
+      for (int a = -1; a <= 1; ++a)
+        for (int b = -1; b <= 1; ++b)
+          for (int c = -1; c <= 1; ++c) {
+            const Vector3d ds = core::Cell::wrap(x.s[j]) - core::Cell::wrap(x.s[i]) + Vector3d(a, b, c);
+            d = std::min(d, cell.to_cartesian(ds).norm());
+          }
+      const auto bin = static_cast<std::size_t>(std::floor(d / width));
+      if (bin < B) want[bin] += 1.0;
+    }
+  double total = 0.0;
+  for (std::size_t b = 0; b < B; ++b) {
+    EXPECT_EQ(pairs.data[b], want[b]) << "bin " << b;
+    EXPECT_EQ(std::isnan(C.data[b]), want[b] == 0.0) << "bin " << b;  // C is defined exactly where pairs are
+    total += want[b];
+  }
+  EXPECT_GT(total, 1e4);
+  std::ifstream csv(dir / "wobble_csv" / "correlation.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "r,C_pair0,pair_count_pair0");
 }
 
 TEST(AnalyzeCommandLine, FailsWithOneLineNamingTheProblem) {

@@ -67,10 +67,13 @@ void write_macro_csv(const std::filesystem::path& dir, const TrajectoryAnalysisR
 void write_correlation_csv(const std::filesystem::path& dir, const TrajectoryAnalysisResult& res) {
   std::vector<std::string> cols{"r"};
   for (std::size_t k = 0; k < res.rows.size(); ++k) cols.push_back("C_pair" + std::to_string(k));
+  for (std::size_t k = 0; k < res.rows.size(); ++k) cols.push_back("pair_count_pair" + std::to_string(k));
   CsvWriter c(dir / "correlation.csv", cols);
-  for (int b = 0; b < res.common_bins; ++b) {
-    std::vector<double> v{res.bin_width * (b + 0.5)};
-    for (const PairRow& r : res.rows) v.push_back(r.C.size() > static_cast<std::size_t>(b) ? r.C[static_cast<std::size_t>(b)] : kNoValue);
+  const std::size_t P = res.rows.size(), B = static_cast<std::size_t>(res.common_bins);
+  for (std::size_t b = 0; b < B; ++b) {
+    std::vector<double> v{res.bin_width * (static_cast<double>(b) + 0.5)};
+    for (std::size_t k = 0; k < P; ++k) v.push_back(res.C[k * B + b]);
+    for (std::size_t k = 0; k < P; ++k) v.push_back(res.C_pair_count[k * B + b]);
     c.row(v);
   }
   c.close();
@@ -194,6 +197,9 @@ void AnalysisResultWriter::write_correlation(const TrajectoryAnalysisResult& res
   const auto P = static_cast<std::int64_t>(res.rows.size());
   out_.write_vector("/correlation/r", res.r, "d_p");
   out_.write("/correlation/C", std::span<const double>(res.C), {P, res.common_bins});
+  out_.write("/correlation/pair_count", std::span<const double>(res.C_pair_count), {P, res.common_bins});
+  out_.set_attribute("/correlation/pair_count", "meaning",
+                     "ordered pairs (i, j), i != j, in each bin; beyond r_direct an FFT estimate (not an integer)");
   out_.write_vector("/correlation/xi", res.xi, "d_p");
   out_.write("/correlation/xi_flag", std::span<const std::uint8_t>(res.xi_flag), {P});
   out_.set_attribute("/correlation", "estimator", std::string(analysis::to_string(res.correlation)));

@@ -80,6 +80,7 @@ struct PairRow {
   double rate_R = kNoValue, rate_misorientation = kNoValue;  ///< [rad/time], NaN without orientations
   std::vector<double> pdf_edges, pdf;             ///< density of ε_xx: bins+1 edges, bins values; empty if none
   std::vector<double> C;                          ///< C_γ on this pair's bins (≥ the common bins); empty if none
+  std::vector<double> C_pair_count;               ///< ordered pairs behind each bin of C (correlation_result.hpp)
   double r_limit = 0.0;                           ///< w_min(t_a)/2 of this pair's cell [d_p]
 };
 
@@ -100,6 +101,9 @@ struct TrajectoryAnalysisResult {
   double w_min_half = 0.0;                 ///< smallest w_min(t_a)/2 over the pairs [d_p]
   std::vector<double> r;                   ///< bin centres [d_p], size B
   std::vector<double> C;                   ///< [P][B], NaN rows where undefined
+  std::vector<double> C_pair_count;        ///< [P][B] ordered pairs (i,j), i ≠ j, in each bin (FFT bins: Σ A_n,
+                                           ///< not an integer); NaN rows where C is undefined. The statistical
+                                           ///< weight of a bin: C of a bin with few pairs is noise.
   std::vector<double> xi;                  ///< [P] [d_p], NaN where C is undefined
   std::vector<std::uint8_t> xi_flag;       ///< [P] 1 = no zero crossing below r_limit (ξ = r_limit)
   // Every frame handed in.

@@ -4,7 +4,8 @@
 //   /grains/*      [P][N] per-grain results, appended pair by pair (ascending-id order, /grains/id)
 //   /pairs/*       [P] frame indices, steps, times, neighbour pairs
 //   /stats/*       [P] statistics, PDFs [P][bins], S(t) on uniformly spaced consecutive pairs only
-//   /correlation/* C_γ on the common bins [P][B], ξ [P] and its flag (absent without an estimator)
+//   /correlation/* C_γ and its pair counts on the common bins [P][B], ξ [P] and its flag (absent without an
+//                  estimator)
 //   /macro/*       [F] macroscopic strain of every frame against frame 0, frame kinds
 //   /parameters/analysis, /parameters/trajectory  JSON provenance and the input's own /parameters
 // Units as the analysis gives them: lengths d_p, times t_0 (or the input's units), D² and S d_p².
@@ -61,8 +62,9 @@ class AnalysisResultWriter {
 };
 
 /// The CSV tables of `result` in `dir` (created if missing): pairs.csv (one row per pair), macro.csv (one
-/// per frame), correlation.csv (r and one column per pair; not without an estimator) and pdf.csv (one row
-/// per pair and bin, with the Gaussian fit's density at the bin centre). Each appears only when complete.
+/// per frame), correlation.csv (r, then C of each pair, then the pair count of each bin and pair; not
+/// without an estimator) and pdf.csv (one row per pair and bin, with the Gaussian fit's density at the bin
+/// centre). Each appears only when complete.
 void write_analysis_csv(const std::filesystem::path& dir, const analysis::TrajectoryAnalysisResult& result);
 
 }  // namespace creepkit::io
