@@ -64,6 +64,8 @@ class Run:
                     "alpha": f["stats/alpha_eps_xx"][()], "xi": f["correlation/xi"][()],
                     "xi_flag": f["correlation/xi_flag"][()], "r": f["correlation/r"][()],
                     "C": f["correlation/C"][()],
+                    # the pairs behind each bin (files written before creepkit-analyze stored them: absent)
+                    "pair_count": f["correlation/pair_count"][()] if "pair_count" in f["correlation"] else None,
                     "w_min_half": float(f["correlation"].attrs["w_min_half"])}
 
     def contact_changes(self, tau1, times=(1, 20, 100)):
@@ -273,7 +275,10 @@ class Checks:
                          "alpha": al, "xi": xi, "xi_flag": flag,
                          "xi_beyond_first_peak": {d: xi_beyond_first_peak(iv["r"], iv["C"][k]) for d, k in pick.items()},
                          "C_first_bin": {"r": float(iv["r"][first[0]]) if first else None,
-                                         **{d: float(iv["C"][k][first[0]]) if first else None for d, k in pick.items()}},
+                                         **{d: float(iv["C"][k][first[0]]) if first else None for d, k in pick.items()},
+                                         "pairs": {d: float(iv["pair_count"][k][first[0]])
+                                                   if first and iv["pair_count"] is not None else None
+                                                   for d, k in pick.items()}},
                          "xi_over_half_wmin": {d: xi[d] / iv["w_min_half"] for d in xi},
                          "all_dt": {"std": iv["std"].tolist(), "alpha": iv["alpha"].tolist(), "xi": iv["xi"].tolist()}})
             fs.append(max(xi.values()) / iv["w_min_half"])
