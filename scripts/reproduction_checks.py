@@ -240,7 +240,7 @@ class Checks:
                        "rise_over_abs_min": rise / abs(ev[k]) if ev[k] != 0 else float("nan"),
                        "t_end_over_tau1": x_end, "eps_v_end": ev[-1], "eps_v_100": ev100,
                        "rise_within_100_over_abs_min": (ev100 - ev[k100]) / abs(ev[k100]) if ev[k100] != 0
-                       else float("nan")}
+                       else float("nan"), "packings": len(rs)}
             ok2 = ok2 and ev[k] < 0 and x[k] <= 50 and rise >= 0.05 * abs(ev[k]) and (
                 not math.isfinite(ctrl) or rise > 10 * ctrl)
             pts = [0.01, 0.1, 1, 10, 20, 100]

@@ -12,6 +12,7 @@ import argparse
 import json
 import math
 import os
+import re
 
 
 def g(x, digits=3):
@@ -35,7 +36,8 @@ def r1(n):
     return (f"fits {n.get('fits_converged', '—')}, R² ≥ {g(n.get('min_r2'), 5)}; growth 10→100 τ_1 "
             f"{span([p.get('late_growth_10_100') for p in per], 2)} of γ(100 τ_1); log-slope ratio "
             f"{span([p.get('log_slope_ratio') for p in per], 2)}; γ(100 τ_1)/σ_ext spread "
-            f"{g(100 * n['spread_gamma100_over_sigma'], 2) if n.get('spread_gamma100_over_sigma') is not None else '—'}%")
+            f"{g(100 * n['spread_gamma100_over_sigma'], 2) if n.get('spread_gamma100_over_sigma') is not None else '—'}%"
+            + packings(list(per)))
 
 
 def r2(n):
@@ -45,7 +47,14 @@ def r2(n):
             f"{span([100 * p['rise_over_abs_min'] for p in per if p.get('rise_over_abs_min') is not None], 2)}% "
             f"of \\|min\\| by {end} τ_1"
             + (f" ({span([100 * p['rise_within_100_over_abs_min'] for p in per if p.get('rise_within_100_over_abs_min') is not None], 2)}% within 100 τ_1)"
-               if any("rise_within_100_over_abs_min" in p for p in per) and end != "100" else ""))
+               if any("rise_within_100_over_abs_min" in p for p in per) and end != "100" else "")
+            + packings(per))
+
+
+def packings(per):
+    """How many packings each sigma_ext's mean curve averages, when they differ (a study still running)."""
+    n = [p["packings"] for p in per if "packings" in p]
+    return f"; means over {min(n)}–{max(n)} packings per σ_ext" if n and min(n) != max(n) else ""
 
 
 def r3(n):
@@ -110,12 +119,20 @@ def cell(res):
     return f"{'yes' if res['reproduced'] else '**no**'}: {NUMBERS[res['result']](res['numbers'])}"
 
 
+def common_title(ta, tb):
+    """The title both columns share: where the two name different groups or sigma_ext (the checks judged with
+    another main group), without the group and the sigma_ext, which the column labels then give."""
+    if not ta or not tb or ta == tb:
+        return ta or tb or ""
+    return re.sub(r" in p[^\s:,]+|, sigma_ext = [^\s:,]+", "", tb)
+
+
 def table(a, la, b, lb):
     by_a = {r["result"]: r for r in a["results"]}
     by_b = {r["result"]: r for r in b["results"]}
     out = [f"| # | result | {la} | {lb} |", "|---|---|---|---|"]
     for k in range(1, 9):
-        title = (by_b.get(k) or by_a.get(k) or {}).get("title", "")
+        title = common_title((by_a.get(k) or {}).get("title"), (by_b.get(k) or {}).get("title"))
         out.append(f"| {k} | {title} | {cell(by_a.get(k))} | {cell(by_b.get(k))} |")
     return "\n".join(out) + "\n"
 

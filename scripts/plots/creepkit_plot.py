@@ -83,13 +83,14 @@ def style():
 
 
 def save(fig, prefix, name):
-    """Writes PREFIX.png and PREFIX.pdf (creating the directory) and prints both paths."""
+    """Writes PREFIX.png and PREFIX.pdf (creating the directory) and prints both paths. The PDF carries no
+    creation date, so that the same data give the same bytes."""
     d = os.path.dirname(os.path.abspath(prefix))
     os.makedirs(d, exist_ok=True)
     paths = []
     for ext in ("png", "pdf"):
         path = f"{prefix}.{ext}"
-        fig.savefig(path)
+        fig.savefig(path, **({"metadata": {"CreationDate": None}} if ext == "pdf" else {}))
         paths.append(path)
     print(f"{name}: wrote {paths[0]} and {paths[1]}")
     return paths

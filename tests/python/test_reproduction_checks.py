@@ -40,12 +40,13 @@ def rise(x_end):
     return 1e-8 * math.log(x_end / 5.0) ** 2 / 1e-6
 
 
-def write_study(root, x_end, sigmas=(1e-7, 2e-7)):
-    """One group "g": a main run per sigma_ext (eps_v scaled by sigma_ext/1e-7), dense log-spaced /macro."""
+def write_study(root, x_end, sigmas=(1e-7, 2e-7), packings=None):
+    """One group "g": a main run per sigma_ext (eps_v scaled by sigma_ext/1e-7), dense log-spaced /macro;
+    packings = {sigma_ext: [names]} gives a sigma_ext several packings with the same curves."""
     rows = []
     x = np.logspace(-4, math.log10(x_end), 4000)
-    for s in sigmas:
-        name = f"sigma{s:g}"
+    for s, pk in [(s, pk) for s in sigmas for pk in (packings or {}).get(s, ["p1"])]:
+        name = f"sigma{s:g}" if pk == "p1" else f"sigma{s:g}_{pk}"
         os.makedirs(os.path.join(root, "g", name))
         k = s / 1e-7
         with h5py.File(os.path.join(root, "g", name, "uniform.h5"), "w") as f:
@@ -54,7 +55,7 @@ def write_study(root, x_end, sigmas=(1e-7, 2e-7)):
             f["macro/gamma"] = k * 1e-4 * np.log1p(x)
             f["macro/eps_xx"] = -k * 1e-4 * np.log1p(x)
             f["macro/eps_transverse"] = k * 1e-4 * np.log1p(x) * x / (1.0 + x)
-        rows.append({"group": "g", "kind": "main", "run": name, "status": "done", "sigma_ext": s, "packing": "p1"})
+        rows.append({"group": "g", "kind": "main", "run": name, "status": "done", "sigma_ext": s, "packing": pk})
     with open(os.path.join(root, "summary.json"), "w") as f:
         json.dump({"rows": rows, "description": "synthetic"}, f)
     with open(os.path.join(root, "g", "tau1.json"), "w") as f:
@@ -146,6 +147,30 @@ class SideBySide(unittest.TestCase):
             "per_group": {"p1e-4": {"a_over_sigma": {1e-7: 31.0}, "min_r2": 0.99}}, "slope_ratio_main_over_other": None}}
         self.assertTrue(side.cell(r8).startswith("not judged (needs both pressures)"))
         self.assertEqual(lines[2][1:-1].split(" | ")[2].strip(), "—")  # result 1 was checked by neither
+
+    def test_a_running_study_says_how_many_packings_each_mean_has(self):
+        with tempfile.TemporaryDirectory() as d:
+            write_study(d, 1000.0, packings={1e-7: ["p1", "p2", "p3"]})
+            c = checks.Checks(d, "g", None, None)
+            c.c2_c3_strain("g")
+        per = c.results[0]["numbers"]["per_sigma"]
+        self.assertEqual({s: v["packings"] for s, v in per.items()}, {1e-7: 3, 2e-7: 1})
+        # identical curves: the mean over three packings is the curve itself
+        self.assertAlmostEqual(per[1e-7]["rise_over_abs_min"], rise(1000.0), delta=1e-3 * rise(1000.0))
+        self.assertTrue(side.r2(c.results[0]["numbers"]).endswith("; means over 1–3 packings per σ_ext"))
+        with tempfile.TemporaryDirectory() as d:
+            write_study(d, 1000.0)
+            c = checks.Checks(d, "g", None, None)
+            c.c2_c3_strain("g")
+        self.assertNotIn("packings", side.r2(c.results[0]["numbers"]))
+
+    def test_two_main_groups_share_a_title_without_group_and_sigma(self):
+        self.assertEqual(side.common_title("local eps_xx maps in p1e-4, sigma_ext = 4e-07: same-sign regions grow",
+                                           "local eps_xx maps in p2e-5, sigma_ext = 8e-08: same-sign regions grow"),
+                         "local eps_xx maps: same-sign regions grow")
+        self.assertEqual(side.common_title("eps_v in p1e-4: compaction", "eps_v in p1e-4: compaction"),
+                         "eps_v in p1e-4: compaction")
+        self.assertEqual(side.common_title(None, "PDF in p2e-5: broadens"), "PDF in p2e-5: broadens")
 
 
 if __name__ == "__main__":
