@@ -248,6 +248,7 @@ class Checks:
             etr = mean_curve(rs, tau1, "eps_transverse", pts)
             per3[s] = {f"transverse_over_abs_axial_at_{p:g}": etr[i] / abs(exx[i]) for i, p in enumerate(pts)}
             per3[s]["transverse_100"] = etr[-1]
+            per3[s]["packings"] = len(rs)
             per3[s]["transverse_20"] = etr[4]
             ok3 = ok3 and abs(etr[0] / exx[0]) < 0.1 and etr[-1] > 0 and etr[-1] > etr[4]
         self.add(2, f"eps_v in {group}: compaction, then dilation", ok2 and bool(per2),
@@ -337,21 +338,24 @@ class Checks:
             am = {s: float(np.mean(v)) for s, v in a.items()}
             over = {s: am[s] / s for s in am}
             spread = max(over.values()) / min(over.values()) - 1.0 if over else float("nan")
-            per_group[g] = {"a_mean": am, "a_over_sigma": over, "spread_a_over_sigma": spread,
+            per_group[g] = {"pressure": float(runs[0].row["pressure"]), "a_mean": am, "a_over_sigma": over,
+                            "packings": {s: len(v) for s, v in a.items()}, "spread_a_over_sigma": spread,
                             "min_r2": min(r2) if r2 else None, "monotone_in_sigma":
                             all(x < y for x, y in zip(list(am.values()), list(am.values())[1:]))}
         ok = bool(per_group) and all(v["min_r2"] is not None and v["min_r2"] >= 0.98 and v["monotone_in_sigma"]
                                      and v["spread_a_over_sigma"] < 0.2 for v in per_group.values())
         steeper = None
         if self.main in per_group and self.other in per_group:
-            m = np.mean(list(per_group[self.main]["a_over_sigma"].values()))
-            o = np.mean(list(per_group[self.other]["a_over_sigma"].values()))
+            # the higher pressure over the lower, whichever group is the main one
+            hi, lo = sorted((self.main, self.other), key=lambda k: per_group[k]["pressure"], reverse=True)
+            m = np.mean(list(per_group[hi]["a_over_sigma"].values()))
+            o = np.mean(list(per_group[lo]["a_over_sigma"].values()))
             steeper = float(m / o)
             ok = ok and steeper > 1.0
         else:
             ok = False
         self.add(8, "S(gamma) linear, slope falls with sigma_ext, S/sigma_ext collapses per P, steeper at higher P", ok,
-                 {"per_group": per_group, "slope_ratio_main_over_other": steeper},
+                 {"per_group": per_group, "slope_ratio_higher_over_lower_P": steeper},
                  "S = a gamma + b over t >= 2 tau_1 with R^2 >= 0.98 for every run; a increases with sigma_ext; "
                  "a/sigma_ext within 20% across sigma_ext at each P; mean a/sigma_ext larger at the higher P "
                  "(needs both pressures)")

@@ -37,7 +37,7 @@ def r1(n):
             f"{span([p.get('late_growth_10_100') for p in per], 2)} of γ(100 τ_1); log-slope ratio "
             f"{span([p.get('log_slope_ratio') for p in per], 2)}; γ(100 τ_1)/σ_ext spread "
             f"{g(100 * n['spread_gamma100_over_sigma'], 2) if n.get('spread_gamma100_over_sigma') is not None else '—'}%"
-            + packings(list(per)))
+            + one_sigma(list(per), "γ ∝ σ_ext") + packings(list(per)))
 
 
 def r2(n):
@@ -60,7 +60,7 @@ def packings(per):
 def r3(n):
     per = n.get("per_sigma", {}).values()
     return (f"(E_yy+E_zz)/\\|E_xx\\| {span([p.get('transverse_over_abs_axial_at_0.01') for p in per], 2)} at 0.01 τ_1, "
-            f"{span([p.get('transverse_over_abs_axial_at_100') for p in per], 2)} at 100 τ_1")
+            f"{span([p.get('transverse_over_abs_axial_at_100') for p in per], 2)} at 100 τ_1" + packings(list(per)))
 
 
 def per_packing(n, f):
@@ -92,8 +92,21 @@ def r7(n):
 def r8(n):
     pg = n.get("per_group", {})
     parts = [f"{k}: a/σ_ext {span(list(v.get('a_over_sigma', {}).values()))}, R² ≥ {g(v.get('min_r2'), 5)}"
+             + one_sigma(v.get("a_over_sigma", {}), "a/σ_ext collapse")
+             + packings([{"packings": c} for c in v.get("packings", {}).values()])
              for k, v in pg.items()]
-    return "; ".join(parts) + f"; slope ratio {g(n.get('slope_ratio_main_over_other'), 2)}"
+    return "; ".join(parts) + f"; slope ratio {g(slope_ratio(n), 2)}"
+
+
+def slope_ratio(n):
+    """Result 8's mean a/sigma_ext at the higher pressure over the lower (older files: main over other, where
+    the main group was the higher pressure)."""
+    return n.get("slope_ratio_higher_over_lower_P", n.get("slope_ratio_main_over_other"))
+
+
+def one_sigma(per, what):
+    """A check across sigma_ext says it tested nothing when there is one sigma_ext."""
+    return f" ({what} not tested: one σ_ext)" if len(per) == 1 else ""
 
 
 NUMBERS = {1: r1, 2: r2, 3: r3, 4: r4, 5: r5, 6: r6, 7: r7, 8: r8}
@@ -114,7 +127,7 @@ def cell(res):
         return "—"
     if not judged(res):
         return "not judged (no finished run or no group fit)"
-    if res["result"] == 8 and res["numbers"].get("slope_ratio_main_over_other") is None:
+    if res["result"] == 8 and slope_ratio(res["numbers"]) is None:
         return f"not judged (needs both pressures): {NUMBERS[8](res['numbers'])}"
     return f"{'yes' if res['reproduced'] else '**no**'}: {NUMBERS[res['result']](res['numbers'])}"
 

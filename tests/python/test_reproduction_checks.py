@@ -173,5 +173,35 @@ class SideBySide(unittest.TestCase):
         self.assertEqual(side.common_title(None, "PDF in p2e-5: broadens"), "PDF in p2e-5: broadens")
 
 
+class SlopeOrdering(unittest.TestCase):
+    """Result 8 compares the higher pressure with the lower, whichever group is the main one."""
+
+    def write(self, root):
+        rows = []
+        for g, p, a_over_sigma in (("hi", 1e-4, 40.0), ("lo", 2e-5, 20.0)):
+            run = os.path.join(root, g, "r")
+            os.makedirs(run)
+            open(os.path.join(run, "uniform.h5"), "w").close()
+            with open(os.path.join(root, g, "fit_partial.json"), "w") as f:
+                json.dump({"runs": [{"input": os.path.join(run, "uniform.h5"),
+                                     "s_vs_gamma": {"a": a_over_sigma * 1e-7, "r2": 0.999}}]}, f)
+            rows.append({"group": g, "kind": "main", "run": "r", "status": "done", "sigma_ext": 1e-7,
+                         "packing": "p1", "pressure": p})
+        with open(os.path.join(root, "summary.json"), "w") as f:
+            json.dump({"rows": rows, "description": "synthetic"}, f)
+
+    def test_the_ratio_is_higher_over_lower_pressure_for_either_main_group(self):
+        with tempfile.TemporaryDirectory() as d:
+            self.write(d)
+            for main, other in (("hi", "lo"), ("lo", "hi")):
+                c = checks.Checks(d, main, other, None)
+                c.c8_s_gamma()
+                n = c.results[0]["numbers"]
+                self.assertAlmostEqual(n["slope_ratio_higher_over_lower_P"], 2.0, places=12)
+                self.assertTrue(c.results[0]["reproduced"])
+                self.assertIn("(a/σ_ext collapse not tested: one σ_ext)", side.r8(n))
+        self.assertEqual(side.slope_ratio({"slope_ratio_main_over_other": 0.5}), 0.5)  # files written before
+
+
 if __name__ == "__main__":
     unittest.main()
