@@ -149,6 +149,10 @@ add_test(NAME python_reproduction_checks
          COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_reproduction_checks.py)
 set_tests_properties(python_reproduction_checks PROPERTIES LABELS python TIMEOUT 900
                      ENVIRONMENT "HDF5_USE_FILE_LOCKING=FALSE")
+# docs/reproduction.md's tables are the committed results as the scripts render them
+add_test(NAME python_reproduction_doc
+         COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_reproduction_doc.py)
+set_tests_properties(python_reproduction_doc PROPERTIES LABELS python TIMEOUT 900)
 
 # --- scripts/permute_axes.py (a packing turned about (1,1,1): the load along another axis) ---
 if(TARGET creepkit-creep)
