@@ -2,8 +2,10 @@
 # The paper's figures from a creepkit-study run of data/paper.ini or data/paper-dc0.01.ini (docs/reproduction.md):
 #   scripts/reproduction_figures.sh OUTDIR FIGDIR [BUILD_DIR]
 # Figs. 1a, 1b, 2a-c and 3a: the main group (P = 1e-4) on its first packing, the run of Figs. 2 and 3a at
-# sigma_ext = 4e-7 (docs/model.md §8.1); Fig. 3b: S(gamma) of the other pressure (P = 2e-5) with the S/sigma_ext
-# inset over both pressures, from one creepkit-fit over the main runs of both (on their first packings).
+# sigma_ext = 4e-7 (docs/model.md §8.1); fig1b_packings_GROUP: eps_v at sigma_ext = 4e-7 (P = 1e-4) and 8e-8
+# (P = 2e-5) on every packing of the group, with their mean; Fig. 3b: S(gamma) of the other pressure
+# (P = 2e-5) with the S/sigma_ext inset over both pressures, from one creepkit-fit over the main runs of both
+# (on their first packings).
 # Every time axis is in units of the group's tau_1 (OUTDIR/GROUP/tau1.json). Runs that are not complete
 # are left out, with a line saying so.
 set -euo pipefail
@@ -13,6 +15,7 @@ BUILD=${3:-build/release}
 MAIN=${MAIN_GROUP:-p1e-4}
 OTHER=${OTHER_GROUP:-p2e-5}
 SHOWN=${SHOWN_SIGMA:-4e-07}
+OTHER_SHOWN=${OTHER_SHOWN_SIGMA:-8e-08}
 PY=/usr/bin/python3
 P=$(dirname "$0")/plots
 export MPLBACKEND=Agg HDF5_USE_FILE_LOCKING=FALSE
@@ -31,6 +34,20 @@ if rows:
         else:
             print(f"reproduction_figures: {sys.argv[2]}/{r['run']} left out (status {r.get('status')}, "
                   f"t/tau_1 = {r.get('t_over_tau1')})", file=sys.stderr)
+EOF
+}
+# The complete main runs of a group at one sigma_ext, on every packing (the packings' spread and mean).
+runs_at_sigma() {
+  $PY - "$OUT/summary.json" "$1" "$2" <<'EOF'
+import json, math, sys
+rows = [r for r in json.load(open(sys.argv[1]))["rows"] if r["group"] == sys.argv[2] and r["kind"] == "main"
+        and math.isclose(r["sigma_ext"], float(sys.argv[3]), rel_tol=1e-9)]
+for r in rows:
+    if r.get("status") == "done":
+        print(r["run"])
+    else:
+        print(f"reproduction_figures: {sys.argv[2]}/{r['run']} left out of the packings' figure (status "
+              f"{r.get('status')})", file=sys.stderr)
 EOF
 }
 tau1_of() { $PY -c "import json,sys; print(json.load(open(sys.argv[1]))['tau1'])" "$OUT/$1/tau1.json"; }
@@ -53,6 +70,17 @@ for r in "${main_runs[@]}"; do [[ $r == sigma${SHOWN}_* ]] && shown="$G/$r"; don
 echo "== Figs. 1a, 1b: ${#uniform[@]} runs of $MAIN (tau_1 = $TAU1 t_0)"
 $PY "$P/fig1a_gamma.py" "${uniform[@]}" --fit "$FIT" --tau1 "$TAU1" --out "$FIG/fig1a_gamma"
 $PY "$P/fig1b_volumetric.py" "${uniform[@]}" --fit "$FIT" --tau1 "$TAU1" --out "$FIG/fig1b_volumetric"
+# Fig. 1b over the packings: eps_v at one sigma_ext on every packing of each pressure, and their mean.
+for pair in "$MAIN:$SHOWN" "$OTHER:$OTHER_SHOWN"; do
+  grp=${pair%%:*}; sig=${pair#*:}
+  mapfile -t at_sigma < <(runs_at_sigma "$grp" "$sig")
+  [ ${#at_sigma[@]} -gt 0 ] || continue
+  files=(); for r in "${at_sigma[@]}"; do files+=("$OUT/$grp/$r/uniform.h5"); done
+  gfit="$OUT/$grp/fit.json"; [ -f "$gfit" ] || gfit="$OUT/$grp/fit_partial.json"
+  echo "== Fig. 1b over the packings: ${#files[@]} runs of $grp at sigma_ext = $sig"
+  $PY "$P/fig1b_volumetric.py" "${files[@]}" --fit "$gfit" --tau1 "$(tau1_of "$grp")" --mean \
+      --out "$FIG/fig1b_packings_$grp"
+done
 echo "== Figs. 2a-c, 3a: $shown"
 $PY "$P/fig2a_maps.py" "$shown/intervals.h5" --trajectory "$shown/traj.h5" --tau1 "$TAU1" --out "$FIG/fig2a_maps"
 $PY "$P/fig2b_pdfs.py" "$shown/intervals.h5" --tau1 "$TAU1" --out "$FIG/fig2b_pdfs"

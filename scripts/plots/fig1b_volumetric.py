@@ -26,6 +26,9 @@ def main(argv=None):
     p.add_argument("--tau1", type=float, help="one tau_1 [t_0] for every run")
     p.add_argument("--sigma-ext", type=cp.float_list, metavar="S1,S2,...", help="sigma_ext [Y] per file")
     p.add_argument("--linear-t", action="store_true", help="linear time axis (default: log)")
+    p.add_argument("--mean", action="store_true",
+                   help="also draw the mean of eps_v over the runs of each sigma_ext (packings, seeds), on the "
+                        "times of its first run (the others interpolated in t), where it has two or more runs")
     a = p.parse_args(argv)
     cp.style()
     infos = cp.run_infos(a.analysis, a.fit, a.tau1, a.sigma_ext)
@@ -51,6 +54,8 @@ def main(argv=None):
         line, = ax.plot(t[keep] * scale, ev[keep], "o-", color=color, ms=2.5, lw=1, label=label)
         line.set_gid(f"eps_v:{an.path}")
         series.append((an.path, t[keep] * scale, E[keep], color))
+    if a.mean:
+        draw_means(ax, infos, colours, scale_of=lambda ri: 1.0 / ri.tau1 if have_tau else 1.0, linear_t=a.linear_t)
     if not a.linear_t:
         ax.set_xscale("log")
     ins, _ = cp.inset_in_empty_corner(ax, 0.36, 0.34)
@@ -78,6 +83,30 @@ def main(argv=None):
     fig.tight_layout()
     cp.save(fig, a.out, "fig1b_volumetric")
     return fig
+
+
+def draw_means(ax, infos, colours, scale_of, linear_t):
+    """The mean eps_v(t) of the runs that share a colour (one sigma_ext), where there are two or more: a
+    thick black line on the first run's times [its time unit], gid "eps_v_mean:<first file>"."""
+    groups = {}
+    for ri, (color, _) in zip(infos, colours):
+        groups.setdefault(color, []).append(ri)
+    for color, rs in groups.items():
+        if len(rs) < 2:
+            continue
+        t0 = rs[0].analysis.get("macro/time")
+        keep = t0 > 0 if not linear_t else np.ones(len(t0), bool)
+        x = t0[keep] * scale_of(rs[0])
+        curves = []
+        for ri in rs:
+            t, ev = ri.analysis.get("macro/time") * scale_of(ri), ri.analysis.get("macro/eps_v")
+            if x[0] < t[0] or x[-1] > t[-1]:
+                raise cp.PlotError(f"{ri.analysis.path}: its times do not cover those of {rs[0].analysis.path}, "
+                                   "so the mean over the runs is undefined there")
+            curves.append(np.interp(x, t, ev))
+        line, = ax.plot(x, np.mean(curves, axis=0), "-", color="k", lw=2.2,
+                        label=f"mean over {len(rs)} runs" + (f", {rs[0].label()}" if len(groups) > 1 else ""))
+        line.set_gid(f"eps_v_mean:{rs[0].analysis.path}")
 
 
 if __name__ == "__main__":

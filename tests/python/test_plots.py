@@ -467,6 +467,25 @@ class FigureScripts(unittest.TestCase):
         labels = [t_.get_text() for t_ in fig.axes[0].get_legend().get_texts()]
         self.assertEqual(labels, [r"$\sigma_{ext} = 4\times10^{-7}$"])
 
+    def test_Fig1bMeanIsTheMeanOfTheRunsOfOneSigma(self):
+        path, P, s, law, *_ = self.fit_runs[2]
+        seed2 = os.path.join(self.d, "seed2_mean.h5")
+        t_first = h5py.File(path, "r")["macro/time"][()]
+        # the second run on finer times over the same span: interpolated onto the first run's times
+        t2 = np.r_[0.0, np.logspace(np.log10(t_first[t_first > 0][0]), np.log10(t_first[-1]), 57)]
+        t2[1], t2[-1] = t_first[t_first > 0][0], t_first[-1]  # the same span exactly (logspace rounds)
+        w = write_analysis(seed2, t2, [1] + [2] * 57, [(0, 1)], 10, seed=98, sigma_ext=s, pressure=P)
+        mod = load_script("fig1b_volumetric")
+        fig = mod.main([path, seed2, "--tau1", "500", "--mean", "--out", self.out("mean")])
+        mean = line_by_gid(fig, f"eps_v_mean:{path}")
+        ev1 = h5py.File(path, "r")["macro/eps_v"][()][t_first > 0]
+        want = 0.5 * (ev1 + np.interp(t_first[t_first > 0], t2, w["eps_v"]))
+        np.testing.assert_allclose(mean.get_xdata(), t_first[t_first > 0] / 500.0, rtol=1e-15)
+        np.testing.assert_allclose(mean.get_ydata(), want, rtol=1e-12, atol=0)
+        self.assertIn("mean over 2 runs", [t_.get_text() for t_ in fig.axes[0].get_legend().get_texts()])
+        fig = mod.main([path, "--tau1", "500", "--mean", "--out", self.out("mean1")])  # one run: no mean
+        self.assertFalse([l for l in fig.axes[0].get_lines() if str(l.get_gid()).startswith("eps_v_mean:")])
+
     def test_Fig1bInsetIsExxAndEyyPlusEzzFromMacroStrain(self):
         mod = load_script("fig1b_volumetric")
         files = self.s_files(1e-4)
