@@ -333,7 +333,7 @@ TEST_F(StudyEndToEnd, ReproductionChecksJudgeEveryResultWithItsNumbers) {
   }
   // Result 8 needs a second pressure: without one it cannot count as reproduced.
   EXPECT_FALSE(j["results"][7]["reproduced"].get<bool>());
-  EXPECT_TRUE(j["results"][7]["numbers"]["slope_ratio_main_over_other"].is_null());
+  EXPECT_TRUE(j["results"][7]["numbers"].at("slope_ratio_higher_over_lower_P").is_null());
   // The control drifts far less than the smallest creep signal.
   EXPECT_LT(j.at("controls").at("tiny").at("ratio").get<double>(), 0.1);
   // Every run is listed with its status.
