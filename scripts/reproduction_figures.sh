@@ -21,33 +21,22 @@ P=$(dirname "$0")/plots
 export MPLBACKEND=Agg HDF5_USE_FILE_LOCKING=FALSE
 mkdir -p "$FIG"
 
-# The complete main runs of a group on its first packing (status "done" in summary.json), in sigma order.
+# The complete main runs of a group (status "done" in summary.json): runs_of GROUP gives its first packing's,
+# in sigma order; runs_of GROUP SIGMA gives that sigma_ext's on every packing (the packings' spread and mean).
 runs_of() {
-  $PY - "$OUT/summary.json" "$1" <<'EOF'
-import json, sys
-rows = [r for r in json.load(open(sys.argv[1]))["rows"] if r["group"] == sys.argv[2] and r["kind"] == "main"]
-if rows:
-    first = rows[0]["packing"]
-    for r in sorted((r for r in rows if r["packing"] == first), key=lambda r: r["sigma_ext"]):
-        if r.get("status") == "done":
-            print(r["run"])
-        else:
-            print(f"reproduction_figures: {sys.argv[2]}/{r['run']} left out (status {r.get('status')}, "
-                  f"t/tau_1 = {r.get('t_over_tau1')})", file=sys.stderr)
-EOF
-}
-# The complete main runs of a group at one sigma_ext, on every packing (the packings' spread and mean).
-runs_at_sigma() {
-  $PY - "$OUT/summary.json" "$1" "$2" <<'EOF'
+  $PY - "$OUT/summary.json" "$@" <<'EOF'
 import json, math, sys
-rows = [r for r in json.load(open(sys.argv[1]))["rows"] if r["group"] == sys.argv[2] and r["kind"] == "main"
-        and math.isclose(r["sigma_ext"], float(sys.argv[3]), rel_tol=1e-9)]
+rows = [r for r in json.load(open(sys.argv[1]))["rows"] if r["group"] == sys.argv[2] and r["kind"] == "main"]
+if len(sys.argv) > 3:
+    rows = [r for r in rows if math.isclose(r["sigma_ext"], float(sys.argv[3]), rel_tol=1e-9)]
+elif rows:
+    rows = sorted((r for r in rows if r["packing"] == rows[0]["packing"]), key=lambda r: r["sigma_ext"])
 for r in rows:
     if r.get("status") == "done":
         print(r["run"])
     else:
-        print(f"reproduction_figures: {sys.argv[2]}/{r['run']} left out of the packings' figure (status "
-              f"{r.get('status')})", file=sys.stderr)
+        print(f"reproduction_figures: {sys.argv[2]}/{r['run']} left out (status {r.get('status')}, "
+              f"t/tau_1 = {r.get('t_over_tau1')})", file=sys.stderr)
 EOF
 }
 tau1_of() { $PY -c "import json,sys; print(json.load(open(sys.argv[1]))['tau1'])" "$OUT/$1/tau1.json"; }
@@ -73,7 +62,7 @@ $PY "$P/fig1b_volumetric.py" "${uniform[@]}" --fit "$FIT" --tau1 "$TAU1" --out "
 # Fig. 1b over the packings: eps_v at one sigma_ext on every packing of each pressure, and their mean.
 for pair in "$MAIN:$SHOWN" "$OTHER:$OTHER_SHOWN"; do
   grp=${pair%%:*}; sig=${pair#*:}
-  mapfile -t at_sigma < <(runs_at_sigma "$grp" "$sig")
+  mapfile -t at_sigma < <(runs_of "$grp" "$sig")
   [ ${#at_sigma[@]} -gt 0 ] || continue
   files=(); for r in "${at_sigma[@]}"; do files+=("$OUT/$grp/$r/uniform.h5"); done
   gfit="$OUT/$grp/fit.json"; [ -f "$gfit" ] || gfit="$OUT/$grp/fit_partial.json"

@@ -37,7 +37,7 @@ def r1(n):
             f"{span([p.get('late_growth_10_100') for p in per], 2)} of γ(100 τ_1); log-slope ratio "
             f"{span([p.get('log_slope_ratio') for p in per], 2)}; γ(100 τ_1)/σ_ext spread "
             f"{g(100 * n['spread_gamma100_over_sigma'], 2) if n.get('spread_gamma100_over_sigma') is not None else '—'}%"
-            + one_sigma(list(per), "γ ∝ σ_ext") + packings(list(per)))
+            + one_sigma(list(per), "γ ∝ σ_ext") + packings(p.get("packings") for p in per))
 
 
 def r2(n):
@@ -48,19 +48,20 @@ def r2(n):
             f"of \\|min\\| by {end} τ_1"
             + (f" ({span([100 * p['rise_within_100_over_abs_min'] for p in per if p.get('rise_within_100_over_abs_min') is not None], 2)}% within 100 τ_1)"
                if any("rise_within_100_over_abs_min" in p for p in per) and end != "100" else "")
-            + packings(per))
+            + packings(p.get("packings") for p in per))
 
 
-def packings(per):
-    """How many packings each sigma_ext's mean curve averages, when they differ (a study still running)."""
-    n = [p["packings"] for p in per if "packings" in p]
+def packings(counts):
+    """How many packings each sigma_ext's mean curve averages (None: not recorded), when they differ (a study
+    still running)."""
+    n = [c for c in counts if c is not None]
     return f"; means over {min(n)}–{max(n)} packings per σ_ext" if n and min(n) != max(n) else ""
 
 
 def r3(n):
     per = n.get("per_sigma", {}).values()
     return (f"(E_yy+E_zz)/\\|E_xx\\| {span([p.get('transverse_over_abs_axial_at_0.01') for p in per], 2)} at 0.01 τ_1, "
-            f"{span([p.get('transverse_over_abs_axial_at_100') for p in per], 2)} at 100 τ_1" + packings(list(per)))
+            f"{span([p.get('transverse_over_abs_axial_at_100') for p in per], 2)} at 100 τ_1" + packings(p.get("packings") for p in per))
 
 
 def per_packing(n, f):
@@ -93,7 +94,7 @@ def r8(n):
     pg = n.get("per_group", {})
     parts = [f"{k}: a/σ_ext {span(list(v.get('a_over_sigma', {}).values()))}, R² ≥ {g(v.get('min_r2'), 5)}"
              + one_sigma(v.get("a_over_sigma", {}), "a/σ_ext collapse")
-             + packings([{"packings": c} for c in v.get("packings", {}).values()])
+             + packings(v.get("packings", {}).values())
              for k, v in pg.items()]
     return "; ".join(parts) + f"; slope ratio {g(slope_ratio(n), 2)}"
 
