@@ -142,12 +142,17 @@ SvsGammaResult fit_s(const std::vector<double>& t, const std::vector<double>& s,
   }
 }
 
+// The start of the S window [t_0]: s_from_tau1 × (the given τ_1, else the fitted τ_1 of this run or group).
+double s_window_start(const FitOptions& o, double fitted_tau1) { return o.s_from_tau1 * o.tau1.value_or(fitted_tau1); }
+
 }  // namespace
 
 FitOutput run_fit(const FitOptions& o) {
   if (o.inputs.empty()) throw std::invalid_argument("no input analysis file");
   if (!(o.s_from_tau1 >= 0.0) || !std::isfinite(o.s_from_tau1))
     throw std::invalid_argument("--s-from-tau1 = " + num(o.s_from_tau1) + " must be finite and >= 0 [tau_1]");
+  if (o.tau1 && !(*o.tau1 > 0.0 && std::isfinite(*o.tau1)))
+    throw std::invalid_argument("--tau1 = " + num(*o.tau1) + " must be finite and > 0 [t_0]");
   FitOutput out;
   for (const auto& in : o.inputs) {
     RunResult rr;
@@ -159,7 +164,7 @@ FitOutput run_fit(const FitOptions& o) {
     }
     if (rr.data.has_s) {
       try {
-        rr.s_vs_gamma = fit_s(rr.data.t_s, rr.data.s, rr.data.gamma_s, o.s_from_tau1 * rr.creep.fit.params.tau1);
+        rr.s_vs_gamma = fit_s(rr.data.t_s, rr.data.s, rr.data.gamma_s, s_window_start(o, rr.creep.fit.params.tau1));
       } catch (const std::invalid_argument& e) {
         fail(in, std::string("S = a gamma + b on /stats/S: ") + e.what());
       }
@@ -224,7 +229,7 @@ FitOutput run_fit(const FitOptions& o) {
     if (all_s) {
       try {
         const analysis::MeanCurve mean = analysis::seed_mean_s(s_curves);
-        g.s_vs_gamma = fit_s(mean.t, mean.s, mean.gamma, o.s_from_tau1 * g.creep.fit.params.tau1);
+        g.s_vs_gamma = fit_s(mean.t, mean.s, mean.gamma, s_window_start(o, g.creep.fit.params.tau1));
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(what + ": S = a gamma + b on the seed-mean S: " + e.what());
       }
@@ -266,6 +271,7 @@ nlohmann::json to_json(const FitOutput& out, const FitOptions& o, const std::str
           {"label", o.label},
           {"time_unit", "t_0"},
           {"s_from_tau1", o.s_from_tau1},
+          {"s_window_tau1", o.tau1 ? nlohmann::json(*o.tau1) : nlohmann::json("fitted")},
           {"all_converged", out.all_converged},
           {"warnings", out.warnings},
           {"creepkit_version", kVersion},

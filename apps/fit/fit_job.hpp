@@ -2,7 +2,8 @@
 // The creepkit-fit job: creepkit-analyze result files → the creep law (the paper's Eq. 3, docs/model.md §7.8) on the
 // log-spaced frames of /macro/gamma and S = a γ + b (§7.9) on the uniform pairs of /stats/S over
 // t ≥ s_from_tau1 · τ_1, per run and per group of runs with the same (P, σ_ext) (seed-mean curves, with the
-// seed-to-seed spread). Layout of the output: docs/fit-and-export.md.
+// seed-to-seed spread). τ_1 of that window is the given time unit (FitOptions::tau1, a study's τ_1) or, without
+// one, the fitted τ_1 of the same run or group. Layout of the output: docs/fit-and-export.md.
 //
 // Units: times [t_0] (the analysis file's /macro/time), τ_1 and τ_2 in t_0; γ dimensionless; S [d_p²];
 // a [d_p²] (S per unit γ), b [d_p²]; P and σ_ext [Y], compressive-positive.
@@ -55,6 +56,10 @@ struct GroupResult {
 struct FitOptions {
   std::vector<std::filesystem::path> inputs;
   double s_from_tau1 = 2.0;  ///< S fit over t ≥ this × τ_1
+  /// τ_1 [t_0] of the S window for every run and group (a study's time unit); absent: each run's and group's
+  /// own fitted τ_1. Where the creep-law fit degenerates (τ_1 → 0 or τ_1 far from the study's unit), the
+  /// fitted τ_1 moves the window, so a study passes its own.
+  std::optional<double> tau1;
   std::string label;
 };
 

@@ -23,7 +23,10 @@ int main(int argc, char** argv) {
          "fit results (JSON), written under a temporary name and renamed")                               //
         ("csv", po::value<std::string>(&csv), "also write a CSV table: one row per run, then one per group")  //
         ("s-from-tau1", po::value<double>(&o.s_from_tau1)->default_value(2.0),
-         "fit S = a gamma + b over t >= this x tau_1 (tau_1 of the same run or group) [tau_1]")          //
+         "fit S = a gamma + b over t >= this x tau_1 [tau_1]")                                           //
+        ("tau1", po::value<double>(),
+         "tau_1 of that window [t_0], the same for every run and group (a study's time unit); default: the "
+         "fitted tau_1 of the same run or group")                                                         //
         ("label", po::value<std::string>(&o.label)->default_value(""), "a name stored in the JSON and CSV")  //
         ("allow-unconverged",
          "exit 0 even if a creep-law fit did not converge (results are written in every case, with "
@@ -41,13 +44,17 @@ int main(int argc, char** argv) {
         app + " ANALYSIS.h5 [ANALYSIS.h5 ...] -o FIT.json [--csv FIT.csv] [options]\n\n"
               "Fits gamma(t) = gamma_0 (1 - exp(-t/tau_1)) + gamma_1 ln(t/tau_2 + 1) (natural log) to /macro/gamma\n"
               "on the log-spaced frames of creepkit-analyze outputs, and S = a gamma + b to /stats/S on the\n"
-              "uniform pairs with t >= (--s-from-tau1) tau_1. Times in t_0, S in d_p^2, P and sigma_ext in Y\n"
+              "uniform pairs with t >= (--s-from-tau1) tau_1 (--tau1, else the fitted one). Times in t_0, S in d_p^2, P and sigma_ext in Y\n"
               "(read from each file's /parameters/trajectory). Runs with the same (P, sigma_ext) form a group:\n"
               "its seed-mean curves (gamma on a common log grid of t, S on common uniform times) are fitted, and\n"
               "the seed-to-seed spread (std of the per-run parameters) is reported. A fit that does not converge\n"
               "is still written (\"converged\": false), then the program exits 1 unless --allow-unconverged.";
     if (!creepkit::app::parse_command_line(argc, argv, app, usage, visible, pos, vm, common, &hidden)) return 0;
     if (!(o.s_from_tau1 >= 0.0)) throw po::error("--s-from-tau1 must be >= 0");
+    if (vm.count("tau1")) {
+      o.tau1 = vm["tau1"].as<double>();
+      if (!(*o.tau1 > 0.0 && std::isfinite(*o.tau1))) throw po::error("--tau1 must be finite and > 0 [t_0]");
+    }
     creepkit::app::apply_threads(common.threads);
     for (const auto& in : inputs) o.inputs.emplace_back(in);
     const creepkit::app::fit::FitOutput out = creepkit::app::fit::run_fit(o);

@@ -310,8 +310,10 @@ Command Study::pilot_fit_command(const GroupPlan& g) const {
   return c;
 }
 
-// The fit of every run of one kind (main or sensitivity) of a group, together.
-Command Study::fit_command(const GroupPlan& g, RunKind kind) const {
+// The fit of every run of one kind (main or sensitivity) of a group, together. The main runs share the group's
+// τ_1, so their S window is measured in it (--tau1): every time of the study in τ_1 is then the same time in t_0.
+// Sensitivity runs differ in D_c, hence in τ_1, and keep each run's fitted τ_1.
+std::optional<Command> Study::fit_command(const GroupPlan& g, RunKind kind) const {
   const fs::path fit_json = kind == RunKind::kMain ? g.fit : g.fit_sensitivity;
   const std::string id = g.cfg.name + "." + (kind == RunKind::kMain ? "fit" : "fit-sensitivity");
   Command c;
@@ -325,6 +327,12 @@ Command Study::fit_command(const GroupPlan& g, RunKind kind) const {
     }
   // A run whose creep-law fit does not converge is flagged in the summary (fit_converged = 0), not fatal.
   c.argv.insert(c.argv.end(), {"-o", fit_json.string(), "--csv", csv.string(), "--allow-unconverged"});
+  const bool own_tau1 = std::find(g.cfg.fit_args.begin(), g.cfg.fit_args.end(), "--tau1") != g.cfg.fit_args.end();
+  if (kind == RunKind::kMain && !own_tau1) {
+    if (!g.tau1) return std::nullopt;
+    c.argv.insert(c.argv.end(), {"--tau1", core::format_shortest((*g.tau1)["tau1"].get<double>())});
+    c.files.inputs.push_back(g.tau1_file);
+  }
   c.argv.insert(c.argv.end(), g.cfg.fit_args.begin(), g.cfg.fit_args.end());
   c.files.outputs = {fit_json, csv};
   c.files.stamp = opt_.outdir / "state" / (id + ".json");

@@ -129,7 +129,7 @@ class Study {
   std::optional<Command> creep_command(const GroupPlan& g, const RunPlan& r) const;
   std::optional<Command> analyze_command(const GroupPlan& g, const RunPlan& r, AnalysisKind what) const;
   Command pilot_fit_command(const GroupPlan& g) const;
-  Command fit_command(const GroupPlan& g, RunKind kind) const;
+  std::optional<Command> fit_command(const GroupPlan& g, RunKind kind) const;
   bool decide_tau1_step(GroupPlan& g);
   void execute(std::ostream& progress);
   void dry_run(std::ostream& progress);

@@ -79,12 +79,9 @@ def analyse(bin_dir, d, tau1, t_end):
 
 def fit(bin_dir, d, tau1):
     """creepkit-fit, with S = a gamma + b over t >= 2 tau_1 of the schedule (the pilot's), the same window
-    for every run: creepkit-fit counts it in the fitted tau_1, so a first fit gives that tau_1."""
+    for every run (--tau1; without it creepkit-fit would count the window in each run's fitted tau_1)."""
     f, out = os.path.join(bin_dir, "creepkit-fit"), os.path.join(d, "fit.json")
-    run([f, os.path.join(d, "uniform.h5"), "-o", out, "--allow-unconverged", "--s-from-tau1", "0"])
-    tau1_fit = float(json.load(open(out))["runs"][0]["creep_law"]["tau_1"])
-    s_from = 2.0 * tau1 / tau1_fit if tau1_fit > 0 else 0.0
-    run([f, os.path.join(d, "uniform.h5"), "-o", out, "--allow-unconverged", "--s-from-tau1", repr(s_from)])
+    run([f, os.path.join(d, "uniform.h5"), "-o", out, "--allow-unconverged", "--tau1", repr(tau1)])
 
 
 def series(f, name):

@@ -183,6 +183,43 @@ TEST(FitApp, RecoversCreepLawWithinStandardErrorsAndExactLinearS) {
   int n5 = 0;
   for (int k = 1; k <= 30; ++k) n5 += 1500.0 * 0.7 * k >= 5.0 * tau1;
   EXPECT_EQ(j5["runs"][0]["s_vs_gamma"]["n"].get<int>(), n5);
+  EXPECT_EQ(j5["s_window_tau1"], "fitted");
+}
+
+// --tau1 T measures the S window in a given time unit: t ≥ s_from_tau1 · T for every run and group, whatever
+// τ_1 the creep-law fits find (three seeds whose fitted τ_1 differ by 100 t_0).
+TEST(FitApp, GivenTau1SetsTheSWindowOfEveryRunAndGroup) {
+  const fs::path dir = creepkit::test::scratch_dir("fit");
+  std::string files;
+  for (int k = 0; k < 3; ++k) {
+    Truth p;
+    p.tau1 = 1400.0 + 100.0 * k;
+    const fs::path f = dir / ("seed" + std::to_string(k) + ".h5");
+    write_analysis(f, p, 1e-4, 2e-7, 100 + k);
+    files += f.string() + " ";
+  }
+  const fs::path err = dir / "err.txt";
+  ASSERT_EQ(run_fit(files + "-o " + (dir / "t.json").string() + " --tau1 3000 --s-from-tau1 3 -q", err), 0) << slurp(err);
+  const json j = read_json(dir / "t.json");
+  EXPECT_DOUBLE_EQ(j["s_window_tau1"].get<double>(), 3000.0);
+  int n_expect = 0;  // uniform pairs at t_b = 1050 k t_0, k = 1..30, with t_b >= 9000
+  for (int k = 1; k <= 30; ++k) n_expect += 1500.0 * 0.7 * k >= 9000.0;
+  ASSERT_EQ(j["runs"].size(), 3u);
+  for (const json& r : j["runs"]) {
+    EXPECT_GT(std::abs(r["creep_law"]["tau_1"].get<double>() - 3000.0), 1000.0);  // not the fitted one
+    EXPECT_DOUBLE_EQ(r["s_vs_gamma"]["t_min"].get<double>(), 9000.0);
+    EXPECT_EQ(r["s_vs_gamma"]["n"].get<int>(), n_expect);
+    EXPECT_NEAR(r["s_vs_gamma"]["a"].get<double>(), 0.37, 1e-10);
+  }
+  ASSERT_EQ(j["groups"].size(), 1u);
+  EXPECT_DOUBLE_EQ(j["groups"][0]["s_vs_gamma"]["t_min"].get<double>(), 9000.0);
+  EXPECT_EQ(j["groups"][0]["s_vs_gamma"]["n"].get<int>(), n_expect);
+  // A non-positive or non-finite unit is a usage error naming the option.
+  for (const char* bad : {"0", "-900", "nan", "inf"}) {
+    EXPECT_EQ(run_fit(files + "-o " + (dir / "bad.json").string() + " --tau1 " + bad, err), 2) << bad;
+    EXPECT_THAT(slurp(err), ::testing::HasSubstr("--tau1")) << bad;
+    EXPECT_FALSE(fs::exists(dir / "bad.json"));
+  }
 }
 
 TEST(FitApp, GroupsSeedsBySigmaAndReportsTheirSpread) {
@@ -285,6 +322,6 @@ TEST(FitCommandLine, FailsWithOneLineNamingTheProblem) {
   EXPECT_EQ(run_fit((dir / "ok.h5").string(), err), 2);  // -o missing
   EXPECT_EQ(std::system((kFit + " --help > " + err.string()).c_str()), 0);
   msg = slurp(err);
-  for (const char* opt : {"--output", "--csv", "--s-from-tau1", "--label", "--allow-unconverged", "--quiet"})
+  for (const char* opt : {"--output", "--csv", "--s-from-tau1", "--tau1", "--label", "--allow-unconverged", "--quiet"})
     EXPECT_THAT(msg, ::testing::HasSubstr(opt));
 }

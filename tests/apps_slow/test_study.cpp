@@ -171,6 +171,12 @@ TEST_F(StudyEndToEnd, TauOneComesFromThePilotAndEveryTimeIsInItsUnits) {
   EXPECT_NEAR(ta[0], 3.0 * tau1, 1e-9 * tau1);
   EXPECT_NEAR(tb[0], 4.5 * tau1, 1e-9 * tau1);
   EXPECT_NEAR(tb[1], 6.0 * tau1, 1e-9 * tau1);
+  // The group's fit measures the S window in the same unit: t >= 2 tau_1 of the study, not of each run's fit.
+  std::ifstream fit_in(out_ / "tiny" / "fit.json");
+  const json fit = json::parse(fit_in);
+  EXPECT_DOUBLE_EQ(fit.at("s_window_tau1").get<double>(), tau1);
+  ASSERT_FALSE(fit.at("runs").empty());
+  for (const json& r : fit.at("runs")) EXPECT_DOUBLE_EQ(r.at("s_vs_gamma").at("t_min").get<double>(), 2.0 * tau1);
 }
 
 TEST_F(StudyEndToEnd, SummaryHasOneRowPerRunAndThePhysicsGoesTheRightWay) {
