@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Fig. 3b: cumulative non-affine motion S (docs/model.md §7.6, [d_p^2]) against the macroscopic deviatoric
 strain gamma at one pressure, one curve per sigma_ext, with the linear fits S = a gamma + b of creepkit-fit
-(over t >= t_min = 2 tau_1; drawn over that range). Inset: S/sigma_ext against gamma for every run of every
+(over t >= t_min = 2 tau_1; drawn over that range, in black above the points, which are thinned to at most
+MAX_MARKERS per curve so that the lines stay visible; the data behind the markers are all the points). Inset: S/sigma_ext against gamma for every run of every
 pressure (one line per pressure expected)."""
 import os
 import sys
@@ -19,6 +20,12 @@ NEEDS = """\
   --fit FIT.json   the creepkit-fit output for these files: "s_vs_gamma" {a, b, t_min} of each run (matched
                    by "input"), and sigma_ext and pressure of each run."""
 MARKERS = ["o", "s", "^", "v", "D", "<", ">"]
+MAX_MARKERS = 40
+
+
+def thinned(n):
+    """markevery for a curve of n points: every k-th point, so that at most MAX_MARKERS are drawn."""
+    return max(1, -(-n // MAX_MARKERS))
 
 
 def s_gamma(an):
@@ -65,7 +72,7 @@ def main(argv=None):
         an = ri.analysis
         tb, gb, S = s_gamma(an)
         color = f"C{n % 10}"
-        pts, = ax.plot(gb, S, "o", color=color, mfc="none", label=ri.label())
+        pts, = ax.plot(gb, S, "o", color=color, mfc="none", label=ri.label(), markevery=thinned(len(gb)), zorder=2)
         pts.set_gid(f"S:{an.path}")
         where = f"{a.fit} run {an.path}"
         sg = cp.need_key(ri.fit, ["s_vs_gamma"], where)
@@ -78,7 +85,7 @@ def main(argv=None):
         sel = tb >= float(tmin) if isinstance(tmin, (int, float)) else np.ones(len(tb), bool)
         if np.any(sel) and np.isfinite(fa) and np.isfinite(fb):
             gg = np.linspace(np.nanmin(gb[sel]), np.nanmax(gb[sel]), 50)
-            line, = ax.plot(gg, fa * gg + fb, "-", color=color, lw=1.2)
+            line, = ax.plot(gg, fa * gg + fb, "-", color="k", lw=1.0, zorder=3)
             line.set_gid(f"fit:{an.path}")
     ax.set_xlabel(r"deviatoric strain $\gamma$")
     ax.set_ylabel(r"cumulative non-affine motion $S$ [$d_p^2$]")
@@ -93,7 +100,8 @@ def main(argv=None):
         for n, ri in enumerate(runs):
             tb, gb, S = s_gamma(ri.analysis)
             line, = ins.plot(gb, S / ri.sigma_ext, MARKERS[n % len(MARKERS)] + "-", color=f"C{m % 10}", ms=2,
-                             lw=0.6, mfc="none", label=cp.pressure_label(Pk) if n == 0 else None)
+                             lw=0.6, mfc="none", markevery=thinned(len(gb)),
+                             label=cp.pressure_label(Pk) if n == 0 else None)
             line.set_gid(f"collapse:{ri.analysis.path}")
     ins.set_xlabel(r"$\gamma$", fontsize=7, labelpad=1)
     ins.set_ylabel(r"$S/\sigma_{ext}$ [$d_p^2/Y$]", fontsize=7, labelpad=1)

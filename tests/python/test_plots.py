@@ -656,6 +656,9 @@ class FigureScripts(unittest.TestCase):
                 tb = np.r_[0.0, run["t_b"]]
                 np.testing.assert_allclose([ln.get_xdata().min(), ln.get_xdata().max()],
                                            [gb[tb >= tmin].min(), gb[tb >= tmin].max()], rtol=1e-12)
+                # the fit line is drawn above its points, and at most MAX_MARKERS of them carry a marker
+                self.assertGreater(ln.get_zorder(), pts.get_zorder())
+                self.assertLessEqual(len(range(0, len(gb), pts.get_markevery())), mod.MAX_MARKERS)
             else:
                 self.assertNotIn(f"S:{path}", main_gids)
             col = line_by_gid(fig, f"collapse:{path}")
