@@ -4,8 +4,8 @@
 # Figs. 1a, 1b, 2a-c and 3a: the main group (P = 1e-4) on its first packing, the run of Figs. 2 and 3a at
 # sigma_ext = 4e-7 (docs/model.md §8.1); fig1b_packings_GROUP: eps_v at sigma_ext = 4e-7 (P = 1e-4) and 8e-8
 # (P = 2e-5) on every packing of the group, with their mean; Fig. 3b: S(gamma) of the other pressure
-# (P = 2e-5) with the S/sigma_ext inset over both pressures, from one creepkit-fit over the main runs of both
-# (on their first packings).
+# (P = 2e-5) with the S/sigma_ext inset over both pressures, from a creepkit-fit of each pressure's main runs
+# (on their first packings) in its group's tau_1.
 # Every time axis is in units of the group's tau_1 (OUTDIR/GROUP/tau1.json). Runs that are not complete
 # are left out, with a line saying so.
 set -euo pipefail
@@ -77,18 +77,25 @@ $PY "$P/fig2c_correlation.py" "$shown/intervals.h5" --tau1 "$TAU1" --out "$FIG/f
 $PY "$P/fig3a_rates.py" "$shown/log.h5" --tau1 "$TAU1" --out "$FIG/fig3a_rates"
 
 mapfile -t other_runs < <(runs_of "$OTHER")
+# Each pressure's runs are fitted in their own group's tau_1 (S over t >= 2 tau_1 of that group).
 both=("${uniform[@]}")
+"$BUILD/bin/creepkit-fit" "${uniform[@]}" -o "$FIG/fit3b_$MAIN.json" --csv "$FIG/fit3b_$MAIN.csv" \
+    --tau1 "$TAU1" --allow-unconverged -q
+fits=("$FIG/fit3b_$MAIN.json")
 focus=$MAIN
 if [ ${#other_runs[@]} -gt 0 ]; then
-  for r in "${other_runs[@]}"; do both+=("$OUT/$OTHER/$r/uniform.h5"); done
+  other=()
+  for r in "${other_runs[@]}"; do other+=("$OUT/$OTHER/$r/uniform.h5"); done
+  "$BUILD/bin/creepkit-fit" "${other[@]}" -o "$FIG/fit3b_$OTHER.json" --csv "$FIG/fit3b_$OTHER.csv" \
+      --tau1 "$(tau1_of "$OTHER")" --allow-unconverged -q
+  both+=("${other[@]}")
+  fits+=("$FIG/fit3b_$OTHER.json")
   focus=$OTHER
 else
   echo "reproduction_figures: no complete main run of $OTHER: Fig. 3b shows $MAIN only" >&2
 fi
 echo "== Fig. 3b: S(gamma) at $focus, inset over ${#both[@]} runs"
-"$BUILD/bin/creepkit-fit" "${both[@]}" -o "$FIG/fit_both_pressures.json" --csv "$FIG/fit_both_pressures.csv" \
-    --allow-unconverged -q
 P_FOCUS=$($PY -c "import json,sys; print(json.load(open(sys.argv[1]))['pressure'])" "$OUT/$focus/tau1.json")
-$PY "$P/fig3b_s_vs_gamma.py" "${both[@]}" --fit "$FIG/fit_both_pressures.json" --pressure "$P_FOCUS" \
+$PY "$P/fig3b_s_vs_gamma.py" "${both[@]}" --fit "${fits[@]}" --pressure "$P_FOCUS" \
     --out "$FIG/fig3b_s_vs_gamma"
 echo "figures: $FIG/*.png (and .pdf)"

@@ -244,6 +244,15 @@ def load_fit(path):
     return d
 
 
+def load_fits(paths):
+    """One creepkit-fit JSON, or several (one per group, each fitted in its own tau_1) read as one: their
+    "runs" lists joined in order. A run is looked up in the joined list."""
+    if isinstance(paths, str):
+        return load_fit(paths)
+    fits = [load_fit(p) for p in paths]
+    return {"runs": [r for f in fits for r in f["runs"]], "_path": ", ".join(paths)}
+
+
 def fit_run(fit, analysis_path):
     """The entry of fit["runs"] whose "input" is the analysis file: same string, same real path, or (if
     unique) the same base name. None if there is none."""
@@ -328,8 +337,10 @@ class RunInfo:
 
 
 def run_infos(paths, fit_path=None, tau1=None, sigma_ext=None, need_tau1=False, need_fit=False):
-    """RunInfo for each analysis file. sigma_ext: optional list (one per file) overriding the files'."""
-    fit = load_fit(fit_path) if fit_path else None
+    """RunInfo for each analysis file. fit_path: one creepkit-fit JSON or a list of them (load_fits).
+    sigma_ext: optional list (one per file) overriding the files'."""
+    fit = load_fits(fit_path) if fit_path else None
+    fit_path = fit["_path"] if fit else fit_path
     if sigma_ext is not None and len(sigma_ext) != len(paths):
         raise PlotError(f"--sigma-ext has {len(sigma_ext)} values for {len(paths)} analysis files")
     infos = []

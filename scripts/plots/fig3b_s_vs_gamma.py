@@ -17,8 +17,9 @@ NEEDS = """\
   ANALYSIS.h5 ...  creepkit-analyze results of consecutive pairs over the uniform frames, one per run and
                    pressure: creepkit-analyze TRAJ.h5 -o s.h5 --pairs consecutive --frames uniform
                    (reads /stats/S at each /pairs/frame_b and gamma = /macro/gamma[frame_b]);
-  --fit FIT.json   the creepkit-fit output for these files: "s_vs_gamma" {a, b, t_min} of each run (matched
-                   by "input"), and sigma_ext and pressure of each run."""
+  --fit FIT.json ...  the creepkit-fit output for these files: "s_vs_gamma" {a, b, t_min} of each run
+                   (matched by "input"), and sigma_ext and pressure of each run; one file per pressure
+                   when each was fitted in its own tau_1 (creepkit-fit --tau1)."""
 MARKERS = ["o", "s", "^", "v", "D", "<", ">"]
 MAX_MARKERS = 40
 
@@ -51,16 +52,18 @@ def s_gamma(an):
 def main(argv=None):
     p = cp.parser(__doc__, NEEDS)
     p.add_argument("analysis", nargs="+", metavar="ANALYSIS.h5")
-    p.add_argument("--fit", required=True, metavar="FIT.json", help="creepkit-fit JSON")
+    p.add_argument("--fit", required=True, nargs="+", metavar="FIT.json",
+                   help="creepkit-fit JSON (several: their runs joined)")
     p.add_argument("--pressure", type=float,
                    help="pressure [Y] of the main panel (default: the smallest pressure among the runs)")
     p.add_argument("--sigma-ext", type=cp.float_list, metavar="S1,S2,...", help="sigma_ext [Y] per file")
     a = p.parse_args(argv)
     cp.style()
     infos = cp.run_infos(a.analysis, a.fit, None, a.sigma_ext, need_fit=True)
+    fits = ", ".join(a.fit)
     for ri in infos:
         if ri.sigma_ext is None or ri.pressure is None:
-            raise cp.PlotError(f"{a.fit}: sigma_ext or pressure of {ri.analysis.path} unknown")
+            raise cp.PlotError(f"{fits}: sigma_ext or pressure of {ri.analysis.path} unknown")
     pressures = sorted({ri.pressure for ri in infos})
     P = a.pressure if a.pressure is not None else pressures[0]
     main_runs = [ri for ri in infos if np.isclose(ri.pressure, P, rtol=1e-6, atol=0.0)]
@@ -74,12 +77,12 @@ def main(argv=None):
         color = f"C{n % 10}"
         pts, = ax.plot(gb, S, "o", color=color, mfc="none", label=ri.label(), markevery=thinned(len(gb)), zorder=2)
         pts.set_gid(f"S:{an.path}")
-        where = f"{a.fit} run {an.path}"
+        where = f"{fits} run {an.path}"
         sg = cp.need_key(ri.fit, ["s_vs_gamma"], where)
         fa = sg.get("a") if isinstance(sg, dict) else None
         fb = sg.get("b") if isinstance(sg, dict) else None
         if not (isinstance(fa, (int, float)) and isinstance(fb, (int, float))):
-            cp.warn(f"{a.fit}: no S = a gamma + b fit for {an.path}: points drawn without a line")
+            cp.warn(f"{fits}: no S = a gamma + b fit for {an.path}: points drawn without a line")
             continue
         tmin = sg.get("t_min")
         sel = tb >= float(tmin) if isinstance(tmin, (int, float)) else np.ones(len(tb), bool)

@@ -670,6 +670,27 @@ class FigureScripts(unittest.TestCase):
         self.assertEqual(len(c[2e-5]), 1)
         self.assertNotEqual(c[1e-4], c[2e-5])
 
+    def test_Fig3bReadsOneFitFilePerPressureAsTheirJoinedRuns(self):
+        """Each pressure fitted in its own tau_1 (creepkit-fit --tau1): two files give the lines of one."""
+        mod = load_script("fig3b_s_vs_gamma")
+        with open(self.fit) as fh:
+            whole = json.load(fh)
+        parts = []
+        for P in (1e-4, 2e-5):
+            part = dict(whole, runs=[r for r in whole["runs"] if r["pressure"] == P])
+            parts.append(os.path.join(self.d, f"fit_{P:g}.json"))
+            with open(parts[-1], "w") as fh:
+                json.dump(part, fh)
+        one = mod.main(self.s_files() + ["--fit", self.fit, "--out", self.out("fig3b_one")])
+        two = mod.main(self.s_files() + ["--fit"] + parts + ["--out", self.out("fig3b_two")])
+        for path, *_ in self.fit_runs:
+            for gid in (f"collapse:{path}",) + ((f"fit:{path}", f"S:{path}") if path in self.s_files(2e-5) else ()):
+                np.testing.assert_array_equal(line_by_gid(two, gid).get_xydata(), line_by_gid(one, gid).get_xydata())
+        # a run in none of the given files is an error naming them
+        p = self.run_cli("fig3b_s_vs_gamma", self.s_files() + ["--fit", parts[0], "--out", self.out("x")])
+        self.assertEqual(p.returncode, 1)
+        self.assertIn(parts[0], p.stderr)
+
     def test_LegendAndInsetDoNotOverlap(self):
         cases = [("fig1b_volumetric", self.s_files(1e-4) + ["--fit", self.fit]),
                  ("fig2b_pdfs", [self.ref_path, "--fit", self.ref_fit]),
