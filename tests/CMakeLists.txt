@@ -134,6 +134,10 @@ add_test(NAME python_plots COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SO
 set_tests_properties(python_plots PROPERTIES LABELS python TIMEOUT 1800 COST 40
                      ENVIRONMENT "MPLBACKEND=Agg;HDF5_USE_FILE_LOCKING=FALSE")
 
+# --- cmake/WriteVersion.cmake: the commit stamp that every build refreshes ---
+add_test(NAME python_version_header COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_version_header.py)
+set_tests_properties(python_version_header PROPERTIES LABELS python TIMEOUT 300)
+
 # --- scripts/relaxation.py on synthetic fixed-cell trajectories with known relaxation laws ---
 add_test(NAME python_relaxation COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_relaxation.py)
 set_tests_properties(python_relaxation PROPERTIES LABELS python TIMEOUT 900 COST 10
