@@ -2,13 +2,11 @@
 // (tests/data/packings/oct_n64_p1e-3_s3.h5; CreepProtocol::fixed_cell, step_strain_xx; docs/relaxation.md):
 // the cell is bitwise constant over Heun and RKC2 runs and frame 0 is the exact affine image of the
 // packing; the stress right after the step is the first-order affine response (linear in ε, and equal to
-// the strain derivative of the energy, −dU/dε = Ω σ_xx); the energy is a Lyapunov function of the
-// fixed-cell flow; the stress relaxation is monotone; the stream does not depend on the thread count.
-#include "io_test_util.hpp"
+// the strain derivative of the energy, −dU/dε = Ω σ_xx); the stream does not depend on the thread count.
+// The Lyapunov and monotone-relaxation checks, a 3000 t_0 run, are in tests/core_slow/test_relaxation_lyapunov.cpp.
+#include "support/relaxation_run.hpp"
 
-#include "creepkit/core/dynamics/builtin_backend.hpp"
 #include "creepkit/core/step_strain.hpp"
-#include "creepkit/io/packing_file.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,48 +20,6 @@ using namespace creepkit;
 
 namespace {
 
-const std::string kPacking = std::string(CREEPKIT_TEST_DATA_DIR) + "/packings/oct_n64_p1e-3_s3.h5";
-
-struct Case {
-  io::Packing packing;
-  core::CreepProtocol protocol;
-  core::CreepStart start;
-};
-
-Case relaxation_case(double eps, double duration, const std::string& integrator = "heun", double dt = 0.0) {
-  Case c;
-  c.packing = io::read_packing(kPacking);
-  c.protocol.pressure = c.packing.pressure;
-  c.protocol.duration = duration;
-  c.protocol.frames_per_decade = 10;
-  c.protocol.observables_every = 2.0;
-  c.protocol.skin = c.packing.parameters.at("skin").get<double>();
-  c.protocol.fixed_cell = true;
-  c.protocol.step_strain_xx = eps;
-  c.protocol.integrator = integrator;
-  c.protocol.dt = dt;
-  c.protocol = core::resolve_creep_protocol(c.protocol, c.packing.model, c.packing.state.cell);
-  c.start.packing = c.packing.state;
-  c.start.model = c.packing.model;
-  return c;
-}
-
-class Recorder final : public core::Observer {
- public:
-  std::vector<core::FrameSample> frames;
-  std::vector<core::MacroSample> samples;
-  void on_frame(const core::FrameSample& f) override { frames.push_back(f); }
-  void on_sample(const core::MacroSample& m) override { samples.push_back(m); }
-};
-
-Recorder run(const Case& c) {
-  Recorder r;
-  core::Observer* const obs[] = {&r};
-  core::OverdampedBackend backend;
-  EXPECT_TRUE(backend.creep(c.protocol, c.start, obs).completed);
-  return r;
-}
-
 core::Evaluation evaluate_strained(const io::Packing& pk, double eps) {
   return core::evaluate_configuration(core::step_strain_xx(pk.state, eps), pk.model);
 }
@@ -73,8 +29,8 @@ core::Evaluation evaluate_strained(const io::Packing& pk, double eps) {
 TEST(Relaxation, FixedCellIsBitwiseConstantAndFrameZeroIsTheAffineImage) {
   for (const auto& [name, dt] : {std::pair<std::string, double>{"heun", 0.0}, {"rkc2:6", 4.0}}) {
     const double eps = -1e-4;
-    const Case c = relaxation_case(eps, 120.0, name, dt);
-    const Recorder r = run(c);
+    const test::RelaxationCase c = test::relaxation_case(eps, 120.0, name, dt);
+    const test::RelaxationRecorder r = test::run_relaxation(c);
     const core::Cell strained = core::step_strained_cell(c.packing.state.cell, eps);
     ASSERT_GT(r.frames.size(), 5u) << name;
     ASSERT_GT(r.samples.size(), 50u) << name;
@@ -99,7 +55,7 @@ TEST(Relaxation, FixedCellIsBitwiseConstantAndFrameZeroIsTheAffineImage) {
 // σ(ε) − σ(0) = C ε + O(ε²): the slopes from ε = ∓1e−6 and ∓2e−6 agree to 2%, a compressive step raises
 // σ_xx, and the energy's strain derivative gives the stress (dU/dε_xx = −Ω σ_xx at fixed lattice coords).
 TEST(Relaxation, StressRightAfterTheStepIsTheFirstOrderAffineResponse) {
-  const io::Packing pk = io::read_packing(kPacking);
+  const io::Packing pk = io::read_packing(test::kRelaxationPacking);
   const core::Evaluation e0 = evaluate_strained(pk, 0.0);
   auto slope = [&](double eps) { return Eigen::Matrix3d((evaluate_strained(pk, eps).sigma_int - e0.sigma_int) / eps); };
   for (double sign : {-1.0, 1.0}) {
@@ -114,39 +70,19 @@ TEST(Relaxation, StressRightAfterTheStepIsTheFirstOrderAffineResponse) {
   const double dU = (evaluate_strained(pk, h).energy - evaluate_strained(pk, -h).energy) / (2 * h);
   EXPECT_NEAR(dU, -pk.state.cell.volume() * e0.sigma_int(0, 0), 1e-4 * std::abs(dU));
   // The run's frame 0 carries exactly this stress.
-  const Case c = relaxation_case(-2e-6, 1.0);
-  const Recorder r = run(c);
+  const test::RelaxationCase c = test::relaxation_case(-2e-6, 1.0);
+  const test::RelaxationRecorder r = test::run_relaxation(c);
   const Eigen::Matrix3d s_run = r.frames.front().macro.sigma_int;
   EXPECT_LT((s_run - evaluate_strained(pk, -2e-6).sigma_int).norm(), 1e-13 * s_run.norm());
 }
 
-// At fixed cell the dynamics are a gradient flow of U alone (Mode B: dU/dt = −Σ|F|²/D_g − Σ|M|²/D_r), so U
-// never increases; and in the linear regime the stress relaxation is a sum of decaying exponentials with
-// positive weights, so |σ_xx − σ_xx(∞)| decreases monotonically (σ∞ from the run's last sample).
-TEST(Relaxation, EnergyIsALyapunovFunctionAndTheStressRelaxesMonotonically) {
-  const Case c = relaxation_case(-1e-5, 3000.0, "rkc2:8", 5.0);
-  const Recorder r = run(c);
-  ASSERT_GT(r.samples.size(), 1000u);
-  for (std::size_t k = 1; k < r.samples.size(); ++k)
-    EXPECT_LE(r.samples[k].energy, r.samples[k - 1].energy + 1e-15 * std::abs(r.samples[k - 1].energy)) << "t = " << r.samples[k].time;
-  EXPECT_LT(r.samples.back().energy, r.samples.front().energy);
-  const double s_inf = r.samples.back().sigma_int(0, 0);
-  const double jump = r.samples.front().sigma_int(0, 0) - s_inf;
-  EXPECT_GT(jump, 0.0);  // the compressive step raised σ_xx above its relaxed value
-  for (std::size_t k = 1; k + 1 < r.samples.size(); ++k) {
-    const double a = std::abs(r.samples[k].sigma_int(0, 0) - s_inf), b = std::abs(r.samples[k - 1].sigma_int(0, 0) - s_inf);
-    if (b < 1e-3 * jump) break;  // below this, the residual of σ∞'s own estimate dominates
-    EXPECT_LE(a, b) << "t = " << r.samples[k].time;
-  }
-}
-
 TEST(Relaxation, StreamIsBitwiseTheSameOnOneAndTwoThreads) {
-  const Case c = relaxation_case(-1e-4, 60.0);
+  const test::RelaxationCase c = test::relaxation_case(-1e-4, 60.0);
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
-  const Recorder a = run(c);
+  const test::RelaxationRecorder a = test::run_relaxation(c);
   omp_set_num_threads(2);
-  const Recorder b = run(c);
+  const test::RelaxationRecorder b = test::run_relaxation(c);
   omp_set_num_threads(saved);
   ASSERT_EQ(a.samples.size(), b.samples.size());
   for (std::size_t k = 0; k < a.samples.size(); ++k) {
