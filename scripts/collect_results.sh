@@ -1,16 +1,22 @@
 #!/usr/bin/env bash
 # Copies the small outputs of a creepkit-study run into a directory meant for git (docs/reproduction.md):
-#   scripts/collect_results.sh OUTDIR DEST
+#   scripts/collect_results.sh [--piece] OUTDIR DEST
+# --piece: OUTDIR ran a part of a study (a subset INI, docs/reproduction.md "Order") and DEST gathers the
+# parts: only the runs, their stamps and the packings' summaries are copied, not summary.csv/json nor the
+# group's fit files, which cover that part alone. scripts/reproduction_checks.py then rebuilds the rows from
+# the stamps and joins the fits made over DEST's runs (scripts/reproduction_data.py).
 # Kept: summary.csv/json; per group tau1.json, the fits (JSON, CSV), the jamming summaries of packings the
 # study made; per run the macroscopic series and the per-pair statistics of its analyses as gzipped CSV
 # (uniform_csv/{macro,pairs}.csv, log_csv/pairs.csv, intervals_csv/{pairs,correlation,pdf}.csv); every
 # step's stamp (command, wall and CPU time, peak memory). Not kept: trajectories, checkpoints, the HDF5
 # analyses (per-grain data), per-frame PDFs of the uniform and log analyses, logs.
 set -euo pipefail
-OUT=${1:?usage: collect_results.sh OUTDIR DEST}
-DEST=${2:?usage: collect_results.sh OUTDIR DEST}
+PIECE=0
+if [ "${1:-}" = --piece ]; then PIECE=1; shift; fi
+OUT=${1:?usage: collect_results.sh [--piece] OUTDIR DEST}
+DEST=${2:?usage: collect_results.sh [--piece] OUTDIR DEST}
 mkdir -p "$DEST"
-cp -p "$OUT"/summary.csv "$OUT"/summary.json "$DEST"/
+[ $PIECE = 1 ] || cp -p "$OUT"/summary.csv "$OUT"/summary.json "$DEST"/
 mkdir -p "$DEST/state"
 cp -p "$OUT"/state/*.json "$DEST/state/" 2>/dev/null || true
 rm -f "$DEST"/state/*.started.json
@@ -21,6 +27,7 @@ for g in "$OUT"/*/; do
   [ -f "$g/tau1.json" ] || [ -d "$g/packings" ] || continue
   mkdir -p "$DEST/$name"
   for f in tau1.json fit.json fit.csv fit_sensitivity.json fit_sensitivity.csv fit_partial.json fit_partial.csv; do
+    [ $PIECE = 1 ] && [ "$f" != tau1.json ] && continue
     [ -f "$g/$f" ] && cp -p "$g/$f" "$DEST/$name/"
   done
   if [ -d "$g/packings" ]; then

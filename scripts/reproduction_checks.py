@@ -7,7 +7,9 @@ creepkit-study run of data/paper.ini or data/paper-dc0.01.ini (docs/reproduction
 
 Reads OUTDIR/summary.json (run status, kinds), OUTDIR/GROUP/tau1.json, OUTDIR/GROUP/fit.json and, per run,
 uniform.h5 (/macro: gamma, eps_v, eps_xx, eps_transverse against time), log.h5 (mean rates at t_mid) and
-intervals.h5 (std and alpha of eps_xx,i, xi, from t_a = 20 tau_1). Only runs with status "done" enter
+intervals.h5 (std and alpha of eps_xx,i, xi, from t_a = 20 tau_1). OUTDIR may also be a collected results
+directory (scripts/collect_results.sh, e.g. results/paper-dc0.05): then the same numbers come from its CSV
+tables and step stamps (scripts/reproduction_data.py says which, and what the tables lack). Only runs with status "done" enter
 the checks; the others are listed with the t/tau_1 they reached. Curves are averaged over the packings of
 each sigma_ext on a common log grid of t/tau_1. Every criterion is printed with the numbers it judges, and
 was fixed before the runs were looked at (docs/reproduction.md "Criteria").
@@ -23,85 +25,16 @@ import math
 import os
 import sys
 
-os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
-import h5py  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
 
-
-def load_json(path):
-    with open(path) as f:
-        return json.load(f)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from reproduction_data import Run, fit_entries, load_json, study_summary  # noqa: E402
 
 
 def fnum(x, digits=3):
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return "n/a"
     return f"{x:.{digits}g}"
-
-
-class Run:
-    def __init__(self, outdir, group, row):
-        self.row = row
-        self.name = row["run"]
-        self.kind = row["kind"]
-        self.sigma = row.get("sigma_ext")
-        self.packing = row.get("packing")
-        self.dir = os.path.join(outdir, group, self.name)
-
-    def macro(self):
-        if getattr(self, "_macro", None) is not None:
-            return self._macro
-        with h5py.File(os.path.join(self.dir, "uniform.h5"), "r") as f:
-            t = f["macro/time"][()]
-            order = np.argsort(t, kind="stable")
-            self._macro = {k: f["macro/" + k][()][order]
-                           for k in ("time", "gamma", "eps_v", "eps_xx", "eps_transverse")}
-            return self._macro
-
-    def intervals(self):
-        with h5py.File(os.path.join(self.dir, "intervals.h5"), "r") as f:
-            return {"t_a": f["pairs/t_a"][()], "t_b": f["pairs/t_b"][()], "std": f["stats/std_eps_xx"][()],
-                    "alpha": f["stats/alpha_eps_xx"][()], "xi": f["correlation/xi"][()],
-                    "xi_flag": f["correlation/xi_flag"][()], "r": f["correlation/r"][()],
-                    "C": f["correlation/C"][()],
-                    # the pairs behind each bin (files written before creepkit-analyze stored them: absent)
-                    "pair_count": f["correlation/pair_count"][()] if "pair_count" in f["correlation"] else None,
-                    "w_min_half": float(f["correlation"].attrs["w_min_half"])}
-
-    def contact_changes(self, tau1, times=(1, 20, 100)):
-        """Contacts broken and made between t = 0 and t = x tau_1 (pairs of grain ids), and Z(t)."""
-        with h5py.File(os.path.join(self.dir, "traj.h5"), "r") as f:
-            t = f["creepkit/frames/time"][()]
-            off = f["creepkit/contacts/offset"][()]
-            stored = f["creepkit/contacts/stored"][()]
-            ids = f["particles/grains/id/value"]
-            z = f["observables/z/value"][()]
-
-            def pairs_at(k):
-                if not stored[k]:
-                    return None
-                pr = f["creepkit/contacts/pairs"][off[k]:off[k + 1]]
-                gid = ids[k]
-                a, b = gid[pr[:, 0]], gid[pr[:, 1]]
-                return set(zip(np.minimum(a, b).tolist(), np.maximum(a, b).tolist()))
-
-            c0 = pairs_at(0)
-            out = {"contacts_0": len(c0) if c0 is not None else None}
-            for x in times:
-                k = int(np.argmin(abs(t - x * tau1)))
-                ck = pairs_at(k)
-                if c0 is None or ck is None:
-                    continue
-                out[f"broken_0_{x:g}"] = len(c0 - ck)
-                out[f"made_0_{x:g}"] = len(ck - c0)
-                out[f"z_{x:g}"] = float(z[k])
-            out["z_0"] = float(z[0])
-            return out
-
-    def rates(self):
-        with h5py.File(os.path.join(self.dir, "log.h5"), "r") as f:
-            return {k: f[p][()] for k, p in (("t", "pairs/t_mid"), ("gamma", "stats/rate_gamma"),
-                                              ("D", "stats/rate_D"), ("R", "stats/rate_R"))}
 
 
 def xi_beyond_first_peak(r, c, r_min=1.0):
@@ -145,7 +78,7 @@ class Checks:
         self.until = until  # result 2 judged up to this t/tau_1 (None: the common end of the runs)
         self.extra = list(extra)
         self.compare = list(compare)
-        self.summary = load_json(os.path.join(outdir, "summary.json"))
+        self.summary = study_summary(outdir)
         self.rows = self.summary["rows"]
         self.main, self.other, self.shown = main, other, shown
         self.results = []
@@ -160,14 +93,9 @@ class Checks:
         return load_json(p)["tau1"] if os.path.exists(p) else None
 
     def fit_runs(self, group):
-        """The runs of the group fit; a study stopped before the group fit ran may have fit_partial.json
-        (creepkit-fit over the complete main runs, docs/reproduction.md) instead."""
-        p = os.path.join(self.outdir, group, "fit.json")
-        if not os.path.exists(p):
-            p = os.path.join(self.outdir, group, "fit_partial.json")
-        if not os.path.exists(p):
-            return {}
-        return {os.path.realpath(r["input"]): r for r in load_json(p).get("runs", [])}
+        """{run name: fit entry}: the group fit, or the fits of a study stopped before it (fit_partial*.json:
+        creepkit-fit over the complete main runs, docs/reproduction.md)."""
+        return fit_entries(self.outdir, group)
 
     def by_sigma(self, runs):
         out = {}
@@ -195,7 +123,7 @@ class Checks:
         fits = self.fit_runs(group)
         conv, r2 = [], []
         for r in runs:
-            f = fits.get(os.path.realpath(os.path.join(r.dir, "uniform.h5")))
+            f = fits.get(r.name)
             if f:
                 conv.append(bool(f["creep_law"].get("converged")))
                 r2.append(float(f["creep_law"].get("r2", float("nan"))))
@@ -330,7 +258,7 @@ class Checks:
                 continue
             a, r2 = {}, []
             for r in runs:
-                f = fits.get(os.path.realpath(os.path.join(r.dir, "uniform.h5")))
+                f = fits.get(r.name)
                 if f and "s_vs_gamma" in f:
                     a.setdefault(r.sigma, []).append(float(f["s_vs_gamma"]["a"]))
                     r2.append(float(f["s_vs_gamma"]["r2"]))
@@ -517,9 +445,10 @@ def main(argv=None):
     p.add_argument("--json", help="write the full report (every number) here")
     p.add_argument("--markdown", help="write the verdict table here")
     a = p.parse_args(argv)
-    if not os.path.exists(os.path.join(a.outdir, "summary.json")):
-        sys.exit(f"reproduction_checks.py: error: {a.outdir}/summary.json: no such file (run creepkit-study first, "
-                 "or creepkit-study STUDY.ini --summary-only)")
+    try:
+        study_summary(a.outdir)
+    except OSError as e:
+        sys.exit(f"reproduction_checks.py: error: {e}")
     pairs = []
     for c in a.compare:
         if c.count(":") != 1 or not all(c.split(":")):

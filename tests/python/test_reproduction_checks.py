@@ -2,7 +2,9 @@
 """Tests of the dilation check of scripts/reproduction_checks.py (result 2, judged to the common end of the
 runs or to --until) and of scripts/reproduction_side_by_side.py, on a synthetic study directory written
 with h5py: eps_v(t) = -1e-6 + 1e-8 ln²(t / 5 tau_1), whose minimum is at 5 tau_1 and whose rise after it
-by t = X tau_1 is 1e-8 ln²(X/5) / 1e-6, known in closed form.
+by t = X tau_1 is 1e-8 ln²(X/5) / 1e-6, known in closed form. The same study collected as CSV tables and
+step stamps (scripts/collect_results.sh layout) must give the same numbers bit for bit
+(scripts/reproduction_data.py).
 
 Run: /usr/bin/python3 -W ignore tests/python/test_reproduction_checks.py   (unittest)
 """
@@ -13,6 +15,8 @@ import os
 import sys
 import tempfile
 import unittest
+
+import gzip
 
 import h5py
 import numpy as np
@@ -29,6 +33,7 @@ def load(path, name):
 
 
 checks = load("scripts/reproduction_checks.py", "reproduction_checks")
+data = load("scripts/reproduction_data.py", "reproduction_data")
 side = load("scripts/reproduction_side_by_side.py", "reproduction_side_by_side")
 
 
@@ -103,6 +108,109 @@ class DilationWindow(unittest.TestCase):
             k = int(np.argmin(eps_v(x)))
             self.assertAlmostEqual(v["t_min_over_tau1"], x[k], places=9)
             self.assertAlmostEqual(v["rise_over_abs_min"], rise(100.0), delta=1e-3 * rise(100.0))
+
+
+def write_table(path, columns):
+    """A gzipped CSV table as creepkit-analyze --csv writes it: 17 significant digits."""
+    keys = list(columns)
+    with gzip.open(path, "wt") as f:
+        f.write(",".join(keys) + "\n")
+        for i in range(len(columns[keys[0]])):
+            f.write(",".join(f"{float(columns[k][i]):.17g}" for k in keys) + "\n")
+
+
+def collect(src, dest, x_end, unfinished=()):
+    """The study of write_study in the layout of a collected results directory: per run the macro table and
+    a creep stamp (final time = x_end tau_1, or half the duration for the runs in `unfinished`)."""
+    os.makedirs(os.path.join(dest, "state"))
+    os.makedirs(os.path.join(dest, "g"))
+    with open(os.path.join(dest, "g", "tau1.json"), "w") as f:
+        json.dump({"tau1": TAU1, "pressure": 1e-4}, f)
+    for row in json.load(open(os.path.join(src, "summary.json")))["rows"]:
+        run = row["run"]
+        with h5py.File(os.path.join(src, "g", run, "uniform.h5"), "r") as f:
+            cols = {k: f["macro/" + k][()] for k in data.MACRO_KEYS}
+        os.makedirs(os.path.join(dest, "g", run, "uniform_csv"))
+        write_table(os.path.join(dest, "g", run, "uniform_csv", "macro.csv.gz"), cols)
+        duration = x_end * TAU1
+        stamp = {"command": f"creepkit-creep packings/{row['packing']}.h5 -o g/{run}/traj.h5 --sigma-ext "
+                            f"{row['sigma_ext']:g} --duration {duration:g} --D-c 0.05",
+                 "final_time": duration / 2 if run in unfinished else duration, "final_step": 10,
+                 "wall_seconds": 3.0, "peak_rss_mb": 50.0}
+        with open(os.path.join(dest, "state", f"g.{run}.creep.json"), "w") as f:
+            json.dump(stamp, f)
+        with open(os.path.join(dest, "state", f"g.{run}.analyze-uniform.json"), "w") as f:
+            json.dump({"wall_seconds": 1.0, "peak_rss_mb": 70.0}, f)
+
+
+class CollectedTables(unittest.TestCase):
+    def test_the_tables_give_the_numbers_of_the_hdf5_files(self):
+        with tempfile.TemporaryDirectory() as d:
+            src, dest = os.path.join(d, "study"), os.path.join(d, "results")
+            os.makedirs(src)
+            write_study(src, 1000.0, packings={1e-7: ["p1", "p2"]})
+            collect(src, dest, 1000.0)
+            a = checks.Checks(src, "g", None, None)
+            a.c2_c3_strain("g")
+            b = checks.Checks(dest, "g", None, None)
+            b.c2_c3_strain("g")
+            self.assertTrue(b.summary["rebuilt_from_stamps"])
+            self.assertEqual(json.dumps(a.results), json.dumps(b.results))  # bit for bit, not approximately
+
+    def test_rows_come_from_the_stamps(self):
+        with tempfile.TemporaryDirectory() as d:
+            src, dest = os.path.join(d, "study"), os.path.join(d, "results")
+            os.makedirs(src)
+            write_study(src, 1000.0, packings={1e-7: ["oct_s1"], 2e-7: ["oct_s1"]})
+            collect(src, dest, 1000.0, unfinished=("sigma2e-07_oct_s1",))
+            rows = {r["run"]: r for r in data.study_summary(dest)["rows"]}
+            r = rows["sigma1e-07_oct_s1"]
+            self.assertEqual((r["kind"], r["status"], r["sigma_ext"], r["packing"]), ("main", "done", 1e-7, "oct_s1"))
+            self.assertEqual((r["pressure"], r["t_over_tau1"], r["D_c"]), (1e-4, 1000.0, 0.05))
+            self.assertEqual((r["wall_seconds"], r["peak_rss_mb"]), (4.0, 70.0))  # summed; the largest
+            with h5py.File(os.path.join(src, "g", "sigma1e-07_oct_s1", "uniform.h5"), "r") as f:
+                self.assertEqual(r["gamma_final"], float(f["macro/gamma"][-1]))
+            self.assertEqual(rows["sigma2e-07_oct_s1"]["status"], "not run")  # half its duration
+            c = checks.Checks(dest, "g", None, None)
+            self.assertEqual([x.name for x in c.group_runs("g")], ["sigma1e-07_oct_s1"])
+
+    def test_run_names_give_kind_and_packing(self):
+        for name, kind, packing in (("sigma4e-07_oct_n4096_p1e-4_s4098", "main", "oct_n4096_p1e-4_s4098"),
+                                    ("control_seed4100", "control", "seed4100"),
+                                    ("dtcheck_sigma8e-08_oct_n4096_p2e-5_s4097", "dt-check", "oct_n4096_p2e-5_s4097"),
+                                    ("sens-dc_sigma1e-07_seed7", "sensitivity", "seed7")):
+            self.assertEqual(data.run_kind(name), kind)
+            self.assertEqual(data.packing_label(name, kind), packing)
+
+    def test_no_summary_and_no_stamps_is_an_error_naming_the_file(self):
+        with tempfile.TemporaryDirectory() as d:
+            with self.assertRaises(OSError) as e:
+                data.study_summary(d)
+            self.assertIn(os.path.join(d, "summary.json"), str(e.exception))
+
+
+class FitBatches(unittest.TestCase):
+    def write(self, root, name, runs):
+        os.makedirs(os.path.join(root, "g"), exist_ok=True)
+        with open(os.path.join(root, "g", name), "w") as f:
+            json.dump({"runs": [{"input": f"/elsewhere/g/{r}/uniform.h5", "s_vs_gamma": {"a": a}} for r, a in runs]}, f)
+
+    def test_partial_fits_are_joined_by_run_name(self):
+        with tempfile.TemporaryDirectory() as d:
+            self.write(d, "fit_partial.json", [("r1", 1.0), ("r2", 2.0)])
+            self.write(d, "fit_partial.2.json", [("r3", 3.0), ("r2", 2.0)])  # r2 in both, the same entry
+            f = data.fit_entries(d, "g")
+            self.assertEqual({k: v["s_vs_gamma"]["a"] for k, v in f.items()}, {"r1": 1.0, "r2": 2.0, "r3": 3.0})
+            self.write(d, "fit.json", [("r1", 5.0)])  # the study's group fit supersedes the batches
+            self.assertEqual(list(data.fit_entries(d, "g")), ["r1"])
+
+    def test_a_run_fitted_differently_in_two_batches_is_an_error(self):
+        with tempfile.TemporaryDirectory() as d:
+            self.write(d, "fit_partial.json", [("r1", 1.0)])
+            self.write(d, "fit_partial.2.json", [("r1", 1.5)])
+            with self.assertRaises(ValueError) as e:
+                data.fit_entries(d, "g")
+            self.assertIn("r1", str(e.exception))
 
 
 class XiBeyondFirstPeak(unittest.TestCase):

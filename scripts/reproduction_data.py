@@ -1,0 +1,242 @@
+"""Where the numbers of scripts/reproduction_checks.py come from.
+
+Two layouts hold the same numbers:
+
+- a creepkit-study output directory: OUTDIR/summary.json (one row per run), and per run the HDF5 files
+  uniform.h5, log.h5, intervals.h5 and traj.h5 (docs/study.md);
+- a collected results directory (scripts/collect_results.sh), which keeps what git can hold: per run the
+  gzipped CSV tables uniform_csv/macro.csv, log_csv/pairs.csv, intervals_csv/{pairs,correlation}.csv,
+  and every step's stamp in state/. There the rows are rebuilt from the creep stamps (command line, final
+  time, cost) and the tables (gamma at the end), and the pairs behind each bin of C_gamma come from
+  correlation.csv or, for runs analysed before creepkit-analyze wrote them, from pair_count/GROUP/RUN/.
+
+The CSV tables are written with 17 significant digits, so every number taken from them equals the HDF5
+value bit for bit. Two things are not in the tables: the contact network (traj.h5), so the contact changes
+are reported as unavailable, and the half cell width w_min/2 of the correlation (an attribute of
+intervals.h5), so xi / (w_min/2) is NaN. For each run the HDF5 file is used where it exists.
+
+Fits: GROUP/fit.json (the study's group fit) where it exists, else every GROUP/fit_partial*.json (creepkit-fit
+over the runs finished at the time, in batches); entries are keyed by run name, and a run fitted in two
+batches must have the same entry in both. With --tau1 given, a run's entry does not depend on the other runs
+of its batch.
+"""
+import csv
+import glob
+import gzip
+import json
+import math
+import os
+import shlex
+
+os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
+import h5py  # noqa: E402
+import numpy as np  # noqa: E402
+
+MACRO_KEYS = ("time", "gamma", "eps_v", "eps_xx", "eps_transverse")
+
+
+def load_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def read_table(path):
+    """A CSV table (plain or gzipped; `path` without .gz, the .gz is tried second) as {column: np.array}."""
+    for p, opener in ((path, open), (path + ".gz", gzip.open)):
+        if os.path.exists(p):
+            with opener(p, "rt", newline="") as f:
+                r = csv.reader(f)
+                head = next(r)
+                rows = [[float(x) for x in row] for row in r if row]
+            a = np.array(rows, dtype=float).reshape(len(rows), len(head))
+            return {h: a[:, k] for k, h in enumerate(head)}
+    raise OSError(f"{path}: no such file (nor {path}.gz)")
+
+
+class Run:
+    """One run of a study: its row and its numbers, read from HDF5 where present, else from the tables."""
+
+    def __init__(self, outdir, group, row):
+        self.row = row
+        self.name = row["run"]
+        self.kind = row["kind"]
+        self.sigma = row.get("sigma_ext")
+        self.packing = row.get("packing")
+        self.group = group
+        self.outdir = outdir
+        self.dir = os.path.join(outdir, group, self.name)
+
+    def _h5(self, name):
+        p = os.path.join(self.dir, name)
+        return p if os.path.exists(p) else None
+
+    def macro(self):
+        if getattr(self, "_macro", None) is not None:
+            return self._macro
+        p = self._h5("uniform.h5")
+        if p:
+            with h5py.File(p, "r") as f:
+                cols = {k: f["macro/" + k][()] for k in MACRO_KEYS}
+        else:
+            t = read_table(os.path.join(self.dir, "uniform_csv", "macro.csv"))
+            cols = {k: t[k] for k in MACRO_KEYS}
+        order = np.argsort(cols["time"], kind="stable")
+        self._macro = {k: v[order] for k, v in cols.items()}
+        return self._macro
+
+    def intervals(self):
+        p = self._h5("intervals.h5")
+        if p:
+            with h5py.File(p, "r") as f:
+                return {"t_a": f["pairs/t_a"][()], "t_b": f["pairs/t_b"][()], "std": f["stats/std_eps_xx"][()],
+                        "alpha": f["stats/alpha_eps_xx"][()], "xi": f["correlation/xi"][()],
+                        "xi_flag": f["correlation/xi_flag"][()], "r": f["correlation/r"][()],
+                        "C": f["correlation/C"][()],
+                        # the pairs behind each bin (files written before creepkit-analyze stored them: absent)
+                        "pair_count": f["correlation/pair_count"][()] if "pair_count" in f["correlation"] else None,
+                        "w_min_half": float(f["correlation"].attrs["w_min_half"])}
+        d = os.path.join(self.dir, "intervals_csv")
+        pairs = read_table(os.path.join(d, "pairs.csv"))
+        corr = read_table(os.path.join(d, "correlation.csv"))
+        n = len(pairs["t_b"])
+        counts = corr if "pair_count_pair0" in corr else None
+        if counts is None:
+            q = os.path.join(self.outdir, "pair_count", self.group, self.name, "correlation.csv")
+            if os.path.exists(q) or os.path.exists(q + ".gz"):
+                counts = read_table(q)
+        return {"t_a": pairs["t_a"], "t_b": pairs["t_b"], "std": pairs["std_eps_xx"],
+                "alpha": pairs["alpha_eps_xx"], "xi": pairs["xi"], "xi_flag": pairs["xi_flag"].astype(int),
+                "r": corr["r"], "C": np.array([corr[f"C_pair{k}"] for k in range(n)]),
+                "pair_count": np.array([counts[f"pair_count_pair{k}"] for k in range(n)]) if counts else None,
+                "w_min_half": float("nan")}
+
+    def rates(self):
+        p = self._h5("log.h5")
+        if p:
+            with h5py.File(p, "r") as f:
+                return {k: f[q][()] for k, q in (("t", "pairs/t_mid"), ("gamma", "stats/rate_gamma"),
+                                                  ("D", "stats/rate_D"), ("R", "stats/rate_R"))}
+        t = read_table(os.path.join(self.dir, "log_csv", "pairs.csv"))
+        return {"t": t["t_mid"], "gamma": t["rate_gamma"], "D": t["rate_D"], "R": t["rate_R"]}
+
+    def contact_changes(self, tau1, times=(1, 20, 100)):
+        """Contacts broken and made between t = 0 and t = x tau_1 (pairs of grain ids), and Z(t)."""
+        p = self._h5("traj.h5")
+        if not p:
+            raise OSError(f"{os.path.join(self.dir, 'traj.h5')}: the trajectory is not in this directory "
+                          "(a collected results directory keeps no contact network)")
+        with h5py.File(p, "r") as f:
+            t = f["creepkit/frames/time"][()]
+            off = f["creepkit/contacts/offset"][()]
+            stored = f["creepkit/contacts/stored"][()]
+            ids = f["particles/grains/id/value"]
+            z = f["observables/z/value"][()]
+
+            def pairs_at(k):
+                if not stored[k]:
+                    return None
+                pr = f["creepkit/contacts/pairs"][off[k]:off[k + 1]]
+                gid = ids[k]
+                a, b = gid[pr[:, 0]], gid[pr[:, 1]]
+                return set(zip(np.minimum(a, b).tolist(), np.maximum(a, b).tolist()))
+
+            c0 = pairs_at(0)
+            out = {"contacts_0": len(c0) if c0 is not None else None}
+            for x in times:
+                k = int(np.argmin(abs(t - x * tau1)))
+                ck = pairs_at(k)
+                if c0 is None or ck is None:
+                    continue
+                out[f"broken_0_{x:g}"] = len(c0 - ck)
+                out[f"made_0_{x:g}"] = len(ck - c0)
+                out[f"z_{x:g}"] = float(z[k])
+            out["z_0"] = float(z[0])
+            return out
+
+
+def run_kind(name):
+    for prefix, kind in (("control_", "control"), ("dtcheck_", "dt-check"), ("sens-", "sensitivity"),
+                         ("pilot", "pilot")):
+        if name.startswith(prefix):
+            return kind
+    return "main"
+
+
+def packing_label(name, kind):
+    """The packing label of a run name: what follows its sigma_ext label (docs/study.md, run names)."""
+    parts = name.split("_")
+    skip = {"main": 1, "control": 1, "dt-check": 2, "sensitivity": 2}.get(kind)
+    return "_".join(parts[skip:]) if skip and len(parts) > skip else None
+
+
+def option(argv, name):
+    return argv[argv.index(name) + 1] if name in argv and argv.index(name) + 1 < len(argv) else None
+
+
+def rows_from_stamps(outdir):
+    """The study's rows, rebuilt from a collected directory: one per creep stamp state/GROUP.RUN.creep.json.
+    A run is done when its creep step reached --duration and its uniform table is there."""
+    rows = []
+    for path in sorted(glob.glob(os.path.join(outdir, "state", "*.creep.json"))):
+        group, run = os.path.basename(path)[:-len(".creep.json")].split(".", 1)
+        st = load_json(path)
+        argv = shlex.split(st["command"])
+        kind = run_kind(run)
+        t1p = os.path.join(outdir, group, "tau1.json")
+        t1 = load_json(t1p) if os.path.exists(t1p) else {}
+        tau1 = t1.get("tau1", float("nan"))
+        duration = float(option(argv, "--duration") or "nan")
+        sigma = float(option(argv, "--sigma-ext") or "nan")
+        row = {"group": group, "kind": kind, "run": run, "pressure": t1.get("pressure", float("nan")),
+               "sigma_ext": sigma, "packing": packing_label(run, kind), "tau1": tau1,
+               "D_c": float(option(argv, "--D-c") or "nan"), "duration": duration,
+               "t_final": st.get("final_time"), "t_over_tau1": st.get("final_time", float("nan")) / tau1,
+               "steps": st.get("final_step")}
+        r = Run(outdir, group, row)
+        try:
+            m = r.macro()
+            row["gamma_final"] = float(m["gamma"][-1])
+            row["eps_v_final"] = float(m["eps_v"][-1])
+            have_table = True
+        except OSError:
+            have_table = False
+        done = have_table and math.isfinite(duration) and st.get("final_time", 0.0) >= duration * (1 - 1e-9)
+        row["status"] = "done" if done else "not run"
+        wall, rss = 0.0, 0.0
+        for s in glob.glob(os.path.join(outdir, "state", f"{group}.{run}.*.json")):
+            if s.endswith(".started.json"):
+                continue
+            j = load_json(s)
+            wall += float(j.get("wall_seconds", 0.0))
+            rss = max(rss, float(j.get("peak_rss_mb", 0.0)))
+        row["wall_seconds"], row["peak_rss_mb"] = wall, rss
+        rows.append(row)
+    return rows
+
+
+def study_summary(outdir):
+    """OUTDIR/summary.json where creepkit-study wrote one, else the rows rebuilt from the stamps."""
+    p = os.path.join(outdir, "summary.json")
+    if os.path.exists(p):
+        return load_json(p)
+    if not glob.glob(os.path.join(outdir, "state", "*.creep.json")):
+        raise OSError(f"{p}: no such file, and no creep stamps in {outdir}/state (run creepkit-study first, or "
+                      "creepkit-study STUDY.ini --summary-only)")
+    return {"rows": rows_from_stamps(outdir), "description": None, "rebuilt_from_stamps": True}
+
+
+def fit_entries(outdir, group):
+    """{run name: creepkit-fit run entry} from GROUP/fit.json, else from every GROUP/fit_partial*.json."""
+    p = os.path.join(outdir, group, "fit.json")
+    files = [p] if os.path.exists(p) else sorted(glob.glob(os.path.join(outdir, group, "fit_partial*.json")))
+    out = {}
+    for path in files:
+        for r in load_json(path).get("runs", []):
+            name = os.path.basename(os.path.dirname(r["input"]))
+            if name in out and out[name] != r:
+                a = {k: v for k, v in out[name].items() if k != "input"}
+                b = {k: v for k, v in r.items() if k != "input"}
+                if a != b:
+                    raise ValueError(f"{path}: run {name} is fitted differently in another fit file of {group}")
+            out[name] = r
+    return out
