@@ -8,8 +8,9 @@
 # Kept: summary.csv/json; per group tau1.json, the fits (JSON, CSV), the jamming summaries of packings the
 # study made; per run the macroscopic series and the per-pair statistics of its analyses as gzipped CSV
 # (uniform_csv/{macro,pairs}.csv, log_csv/pairs.csv, intervals_csv/{pairs,correlation,pdf}.csv); every
-# step's stamp (command, wall and CPU time, peak memory). Not kept: trajectories, checkpoints, the HDF5
-# analyses (per-grain data), per-frame PDFs of the uniform and log analyses, logs.
+# step's stamp (command, wall and CPU time, peak memory); per run the contact changes of its trajectory
+# (contacts.json, scripts/reproduction_data.py). Not kept: trajectories, checkpoints, the HDF5 analyses
+# (per-grain data), per-frame PDFs of the uniform and log analyses, logs.
 set -euo pipefail
 PIECE=0
 if [ "${1:-}" = --piece ]; then PIECE=1; shift; fi
@@ -47,6 +48,12 @@ for g in "$OUT"/*/; do
         *) cp -p "$r/$f" "$DEST/$name/$run/$f" ;;
       esac
     done
+    if [ -f "$r/traj.h5" ] && [ -f "$g/tau1.json" ]; then
+      tau1=$(/usr/bin/python3 -c "import json,sys; print(repr(json.load(open(sys.argv[1]))['tau1']))" "$g/tau1.json")
+      mkdir -p "$DEST/$name/$run"
+      /usr/bin/python3 "$(dirname "$0")/reproduction_data.py" contacts "$r" "$tau1" > "$DEST/$name/$run/contacts.json.tmp"
+      mv "$DEST/$name/$run/contacts.json.tmp" "$DEST/$name/$run/contacts.json"
+    fi
   done
 done
 du -sh "$DEST"

@@ -336,7 +336,7 @@ class Checks:
             for r in [r for r in runs if r.sigma == top] + self.group_runs(g, "control"):
                 try:
                     out[f"{g}/{r.name}"] = r.contact_changes(tau1)
-                except (OSError, KeyError) as e:
+                except (OSError, KeyError, ValueError) as e:
                     out[f"{g}/{r.name}"] = {"error": str(e)}
         return out
 
@@ -369,7 +369,7 @@ class Checks:
             for tag, r, t1 in (("a", a, ta), ("b", b, tb)):
                 try:
                     entry[f"contacts_{tag}"] = r.contact_changes(t1)
-                except (OSError, KeyError) as e:
+                except (OSError, KeyError, ValueError) as e:
                     entry[f"contacts_{tag}"] = {"error": str(e)}
             out["runs"][a.name] = entry
         return out

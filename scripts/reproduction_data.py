@@ -11,9 +11,11 @@ Two layouts hold the same numbers:
   correlation.csv or, for runs analysed before creepkit-analyze wrote them, from pair_count/GROUP/RUN/.
 
 The CSV tables are written with 17 significant digits, so every number taken from them equals the HDF5
-value bit for bit. Two things are not in the tables: the contact network (traj.h5), so the contact changes
-are reported as unavailable, and the half cell width w_min/2 of the correlation (an attribute of
-intervals.h5), so xi / (w_min/2) is NaN. For each run the HDF5 file is used where it exists.
+value bit for bit. Two things are not in the tables. The contact network is in traj.h5 only: the collector
+keeps the contact changes the checks report in RUN/contacts.json (`reproduction_data.py contacts RUN_DIR
+TAU1`), and a run without one reports them as unavailable. The half cell width w_min/2 of the correlation
+(an attribute of intervals.h5) is not kept, so xi / (w_min/2) is NaN. For each run the HDF5 file is used
+where it exists.
 
 Fits: GROUP/fit.json (the study's group fit) where it exists, else every GROUP/fit_partial*.json (creepkit-fit
 over the runs finished at the time, in batches); entries are keyed by run name, and a run fitted in two
@@ -33,6 +35,7 @@ import h5py  # noqa: E402
 import numpy as np  # noqa: E402
 
 MACRO_KEYS = ("time", "gamma", "eps_v", "eps_xx", "eps_transverse")
+CONTACT_TIMES = (1, 20, 100)  # [tau_1]: where the contact changes against t = 0 are counted
 
 
 def load_json(path):
@@ -119,12 +122,20 @@ class Run:
         t = read_table(os.path.join(self.dir, "log_csv", "pairs.csv"))
         return {"t": t["t_mid"], "gamma": t["rate_gamma"], "D": t["rate_D"], "R": t["rate_R"]}
 
-    def contact_changes(self, tau1, times=(1, 20, 100)):
-        """Contacts broken and made between t = 0 and t = x tau_1 (pairs of grain ids), and Z(t)."""
+    def contact_changes(self, tau1, times=CONTACT_TIMES):
+        """Contacts broken and made between t = 0 and t = x tau_1 (pairs of grain ids), and Z(t): from
+        traj.h5, else from the RUN/contacts.json the collector wrote from it (for the same tau_1 and times)."""
         p = self._h5("traj.h5")
         if not p:
-            raise OSError(f"{os.path.join(self.dir, 'traj.h5')}: the trajectory is not in this directory "
-                          "(a collected results directory keeps no contact network)")
+            q = os.path.join(self.dir, "contacts.json")
+            if not os.path.exists(q):
+                raise OSError(f"{os.path.join(self.dir, 'traj.h5')}: no such file, nor contacts.json beside it (a "
+                              "collected results directory keeps the contact changes only where it has that file)")
+            c = load_json(q)
+            if c.get("tau1") != tau1 or c.get("times") != list(times):
+                raise ValueError(f"{q}: written for tau1 = {c.get('tau1')} and times {c.get('times')}, "
+                                 f"asked for tau1 = {tau1} and times {list(times)}")
+            return c["changes"]
         with h5py.File(p, "r") as f:
             t = f["creepkit/frames/time"][()]
             off = f["creepkit/contacts/offset"][()]
@@ -240,3 +251,26 @@ def fit_entries(outdir, group):
                     raise ValueError(f"{path}: run {name} is fitted differently in another fit file of {group}")
             out[name] = r
     return out
+
+
+def main(argv=None):
+    """reproduction_data.py contacts RUN_DIR TAU1: the contact changes of RUN_DIR/traj.h5 as contacts.json on
+    stdout (what scripts/collect_results.sh keeps of the trajectory)."""
+    import argparse
+    import sys
+    p = argparse.ArgumentParser(description=main.__doc__)
+    p.add_argument("what", choices=["contacts"])
+    p.add_argument("run_dir")
+    p.add_argument("tau1", type=float)
+    a = p.parse_args(argv)
+    if not os.path.exists(os.path.join(a.run_dir, "traj.h5")):
+        sys.exit(f"reproduction_data.py: error: {os.path.join(a.run_dir, 'traj.h5')}: no such file")
+    r = Run(os.path.dirname(os.path.dirname(a.run_dir)), os.path.basename(os.path.dirname(a.run_dir)),
+            {"run": os.path.basename(a.run_dir), "kind": None})
+    json.dump({"tau1": a.tau1, "times": list(CONTACT_TIMES), "changes": r.contact_changes(a.tau1)}, sys.stdout,
+              indent=1)
+    sys.stdout.write("\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -213,6 +213,52 @@ class FitBatches(unittest.TestCase):
             self.assertIn("r1", str(e.exception))
 
 
+def write_contacts(path):
+    """A traj.h5 with the contact network of 4 grains at t = 0, 1, 20, 100 tau_1 (grain ids permuted per
+    frame): (0,1) (1,2) (2,3) at first; at 20 tau_1 (1,2) is broken and (0,3) made; at 100 tau_1 also (2,3)."""
+    frames = [[(0, 1), (1, 2), (2, 3)], [(0, 1), (1, 2), (2, 3)], [(0, 1), (2, 3), (0, 3)], [(0, 1), (0, 3)]]
+    ids = np.array([[0, 1, 2, 3], [3, 2, 1, 0], [1, 0, 3, 2], [0, 1, 2, 3]])
+    pairs, off = [], [0]
+    for k, fr in enumerate(frames):
+        where = {g: i for i, g in enumerate(ids[k])}
+        pairs += [(where[a], where[b]) for a, b in fr]
+        off.append(len(pairs))
+    with h5py.File(path, "w") as f:
+        f["creepkit/frames/time"] = np.array([0.0, 1.0, 20.0, 100.0]) * TAU1
+        f["creepkit/contacts/offset"] = np.array(off)
+        f["creepkit/contacts/stored"] = np.ones(4, dtype=np.uint8)
+        f["creepkit/contacts/pairs"] = np.array(pairs)
+        f["particles/grains/id/value"] = ids
+        f["observables/z/value"] = np.array([1.5, 1.5, 1.5, 1.0])
+
+
+class ContactChanges(unittest.TestCase):
+    def test_counted_by_grain_id_and_kept_by_the_collector(self):
+        import contextlib
+        import io
+        with tempfile.TemporaryDirectory() as d:
+            run = os.path.join(d, "g", "r")
+            os.makedirs(run)
+            write_contacts(os.path.join(run, "traj.h5"))
+            c = data.Run(d, "g", {"run": "r", "kind": "main"}).contact_changes(TAU1)
+            self.assertEqual(c, {"contacts_0": 3, "broken_0_1": 0, "made_0_1": 0, "z_1": 1.5, "broken_0_20": 1,
+                                 "made_0_20": 1, "z_20": 1.5, "broken_0_100": 2, "made_0_100": 1, "z_100": 1.0,
+                                 "z_0": 1.5})
+            out = io.StringIO()
+            with contextlib.redirect_stdout(out):
+                data.main(["contacts", run, str(TAU1)])
+            kept = os.path.join(d, "kept", "g", "r")
+            os.makedirs(kept)
+            with open(os.path.join(kept, "contacts.json"), "w") as f:
+                f.write(out.getvalue())
+            r = data.Run(os.path.join(d, "kept"), "g", {"run": "r", "kind": "main"})
+            self.assertEqual(r.contact_changes(TAU1), c)
+            with self.assertRaises(ValueError):
+                r.contact_changes(2 * TAU1)  # kept for another tau_1: refused, not reinterpreted
+            with self.assertRaises(OSError):
+                data.Run(os.path.join(d, "kept"), "g", {"run": "none", "kind": "main"}).contact_changes(TAU1)
+
+
 class XiBeyondFirstPeak(unittest.TestCase):
     def test_a_negative_bin_below_contact_does_not_set_it(self):
         # C = NaN below 0.75, -0.1 in the bin of overlapping pairs (0.875), a peak at 1.125, then linear

@@ -2,7 +2,9 @@
 """docs/reproduction.md quotes the committed results, not a copy of them that can go stale: its verdict tables
 are what scripts/reproduction_side_by_side.py makes of the committed checks files, under the labels the doc
 gives them, and its per-run table is what scripts/paper_runs_table.py makes of results/paper-dc0.05 (as is
-the table of results/paper-dc0.05/README.md).
+the table of results/paper-dc0.05/README.md). The checks files of results/paper-dc0.05 are in turn what
+scripts/reproduction_checks.py makes of that directory's tables and stamps, so every verdict at D_c = 0.05
+can be rebuilt from the repository alone.
 
 Run: /usr/bin/python3 -W ignore tests/python/test_reproduction_doc.py   (unittest)
 """
@@ -23,6 +25,7 @@ def load(path, name):
 
 
 side = load("scripts/reproduction_side_by_side.py", "reproduction_side_by_side")
+rc = load("scripts/reproduction_checks.py", "reproduction_checks")
 
 
 def read(path):
@@ -67,6 +70,22 @@ class ReproductionDoc(unittest.TestCase):
         self.assertGreater(len(out.splitlines()), 2)
         self.assertIn(out, self.doc + "\n")
         self.assertIn(out, read("results/paper-dc0.05/README.md") + "\n")
+
+
+class CommittedChecks(unittest.TestCase):
+    def setUp(self):
+        self.cwd = os.getcwd()
+        os.chdir(ROOT)  # the files name their directory as the command line gave it: results/paper-dc0.05
+
+    def tearDown(self):
+        os.chdir(self.cwd)
+
+    def test_the_checks_files_are_what_the_committed_tables_give(self):
+        for name, args in (("checks.json", ("p1e-4", "p2e-5", 4e-7)), ("checks_p2e-5.json", ("p2e-5", "p1e-4", 8e-8))):
+            with self.subTest(name):
+                rep = rc.finite_or_none(rc.Checks("results/paper-dc0.05", *args).run_all())
+                got = json.loads(json.dumps(rep, allow_nan=False))
+                self.assertEqual(got, checks(os.path.join("results/paper-dc0.05", name)))
 
 
 if __name__ == "__main__":
