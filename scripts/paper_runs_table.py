@@ -11,7 +11,8 @@ command; 2 for Heun), CPU and wall seconds and peak memory of the creep step's l
 after a stop counts only its last part; "—" without a stamp). Times in t_0; tau_1 from
 RESULTS_DIR/GROUP/tau1.json when it is there, else --tau1. The windows are in tau_1, as pairs (a, b):
 (1, 10), (10, 100), (110, 1100) by default; each slope is (gamma(b) - gamma(a)) / ln(b/a) / gamma(end), at
-the samples nearest a tau_1 and b tau_1. rise = (eps_v(end) - eps_v,min) / |eps_v,min| (0 when the minimum is
+the samples nearest a tau_1 and b tau_1. The last row sums the cost columns over the runs (the largest peak).
+rise = (eps_v(end) - eps_v,min) / |eps_v,min| (0 when the minimum is
 the last sample).
 """
 import argparse
@@ -46,19 +47,33 @@ def superscript(e):
 
 
 def cost(stamp):
-    """steps, evaluations, CPU s, wall s, peak MiB of a creep step's stamp, as table cells."""
+    """(steps, evaluations, CPU s, wall s, peak MiB) of a creep step's stamp, or None without one."""
     if not os.path.exists(stamp):
-        return ["—"] * 5
+        return None
     j = json.load(open(stamp))
     cmd = j.get("command", "").split()
     integ = cmd[cmd.index("--integrator") + 1] if "--integrator" in cmd else "heun"
     stages = int(integ.split(":")[1]) if integ.startswith("rkc2:") else 2
     steps = int(j["final_step"])
-    return [f"{steps}", f"{steps * stages}", f"{j['cpu_seconds']:.0f}", f"{j['wall_seconds']:.0f}",
-            f"{j['peak_rss_mb']:.0f}"]
+    return steps, steps * stages, float(j["cpu_seconds"]), float(j["wall_seconds"]), float(j["peak_rss_mb"])
 
 
-def row(name, path, tau1, windows, stamp):
+def cost_cells(c):
+    if c is None:
+        return ["—"] * 5
+    return [f"{c[0]}", f"{c[1]}", f"{c[2]:.0f}", f"{c[3]:.0f}", f"{c[4]:.0f}"]
+
+
+def total_row(costs):
+    """Sums of steps, evaluations, CPU and wall seconds over the stamped runs; the largest peak."""
+    have = [c for c in costs if c is not None]
+    cells = ["—"] * 5 if not have else [f"{sum(c[0] for c in have)}", f"{sum(c[1] for c in have)}",
+                                        f"{sum(c[2] for c in have):.0f}", f"{sum(c[3] for c in have):.0f}",
+                                        f"{max(c[4] for c in have):.0f} (largest)"]
+    return f"| total, {len(costs)} runs | | | | | | {' | '.join(cells)} |"
+
+
+def row(name, path, tau1, windows, c):
     t, g, ev = series(path)
     k = min(range(len(ev)), key=lambda i: ev[i])
     rise = (ev[-1] - ev[k]) / abs(ev[k]) if k < len(ev) - 1 and ev[k] != 0 else 0.0
@@ -70,7 +85,7 @@ def row(name, path, tau1, windows, stamp):
         ia, ib = nearest(t, a * tau1), nearest(t, b * tau1)
         slopes.append(f"{(g[ib] - g[ia]) / math.log(t[ib] / t[ia]) / g[-1]:.3f}")
     return (f"| {name} | {sci(t[-1], 2)} | {sci(g[-1])} | {sci(ev[k])} at {t[k]:.0f} | {rise:.3f} | "
-            f"{', '.join(slopes)} | {' | '.join(cost(stamp))} |")
+            f"{', '.join(slopes)} | {' | '.join(cost_cells(c))} |")
 
 
 def main(argv=None):
@@ -88,6 +103,7 @@ def main(argv=None):
     print("| run | t_end [t_0] | γ(end) | ε_v minimum, at t [t_0] | rise after it / \\|ε_v,min\\| | "
           f"dγ/d ln t / γ(end): {head} | steps | evaluations | CPU [s] | wall [s] | peak [MiB] |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
+    costs = []
     for group in sorted(os.listdir(o.results)):
         gdir = os.path.join(o.results, group)
         if not os.path.isdir(gdir) or group == "state":
@@ -97,8 +113,10 @@ def main(argv=None):
         for run in sorted(os.listdir(gdir)):
             path = os.path.join(gdir, run, "uniform_csv", "macro.csv.gz")
             if os.path.exists(path):
-                stamp = os.path.join(o.results, "state", f"{group}.{run}.creep.json")
-                print(row(f"{group}/{run}", path, tau1, windows, stamp))
+                c = cost(os.path.join(o.results, "state", f"{group}.{run}.creep.json"))
+                costs.append(c)
+                print(row(f"{group}/{run}", path, tau1, windows, c))
+    print(total_row(costs))
 
 
 if __name__ == "__main__":
