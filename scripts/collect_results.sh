@@ -19,8 +19,15 @@ DEST=${2:?usage: collect_results.sh [--piece] OUTDIR DEST}
 mkdir -p "$DEST"
 [ $PIECE = 1 ] || cp -p "$OUT"/summary.csv "$OUT"/summary.json "$DEST"/
 mkdir -p "$DEST/state"
-cp -p "$OUT"/state/*.json "$DEST/state/" 2>/dev/null || true
-rm -f "$DEST"/state/*.started.json
+for s in "$OUT"/state/*.json; do
+  [ -f "$s" ] || continue
+  b=$(basename "$s" .json)
+  case $b in *.started) continue ;; esac
+  # a piece keeps the stamps of its runs (GROUP.RUN.STEP), not those of its group steps (GROUP.fit, ...)
+  grp=${b%%.*}; rest=${b#*.}; run=${rest%.*}
+  if [ $PIECE = 1 ] && { [ "$rest" = "$run" ] || [ ! -d "$OUT/$grp/$run" ]; }; then continue; fi
+  cp -p "$s" "$DEST/state/"
+done
 for g in "$OUT"/*/; do
   g=${g%/}
   name=$(basename "$g")

@@ -259,6 +259,55 @@ class ContactChanges(unittest.TestCase):
                 data.Run(os.path.join(d, "kept"), "g", {"run": "none", "kind": "main"}).contact_changes(TAU1)
 
 
+class CollectAPiece(unittest.TestCase):
+    """scripts/collect_results.sh --piece on a study directory: the runs' tables (gzipped), their stamps and
+    contact changes are kept; the summary, the group fit and the group steps' stamps are not."""
+
+    def test_a_piece_keeps_what_the_checks_need_and_nothing_of_the_group(self):
+        import subprocess
+        with tempfile.TemporaryDirectory() as d:
+            out, dest = os.path.join(d, "out"), os.path.join(d, "results")
+            os.makedirs(out)
+            write_study(out, 1000.0, packings={1e-7: ["p1", "p2"]})
+            os.makedirs(os.path.join(out, "state"))
+            with open(os.path.join(out, "g", "fit.json"), "w") as f:
+                json.dump({"runs": []}, f)
+            rows = json.load(open(os.path.join(out, "summary.json")))["rows"]
+            for row in rows:
+                run = os.path.join(out, "g", row["run"])
+                with h5py.File(os.path.join(run, "uniform.h5"), "r") as f:
+                    cols = {k: f["macro/" + k][()] for k in data.MACRO_KEYS}
+                os.makedirs(os.path.join(run, "uniform_csv"))
+                with open(os.path.join(run, "uniform_csv", "macro.csv"), "w") as f:
+                    f.write(",".join(cols) + "\n")
+                    for i in range(len(cols["time"])):
+                        f.write(",".join(f"{cols[k][i]:.17g}" for k in cols) + "\n")
+                stamp = {"command": f"creepkit-creep x.h5 -o t.h5 --sigma-ext {row['sigma_ext']:g} --duration "
+                                    f"{1000 * TAU1:g}", "final_time": 1000 * TAU1, "final_step": 1}
+                for step in ("creep", "creep.started"):
+                    with open(os.path.join(out, "state", f"g.{row['run']}.{step}.json"), "w") as f:
+                        json.dump(stamp, f)
+            write_contacts(os.path.join(out, "g", rows[0]["run"], "traj.h5"))
+            with open(os.path.join(out, "state", "g.fit.json"), "w") as f:
+                json.dump({"wall_seconds": 1.0}, f)
+            with open(os.path.join(out, "g", "tau1.json"), "w") as f:
+                json.dump({"tau1": TAU1, "pressure": 1e-4}, f)
+            subprocess.run(["bash", os.path.join(ROOT, "scripts", "collect_results.sh"), "--piece", out, dest],
+                           check=True, capture_output=True)
+            self.assertFalse(os.path.exists(os.path.join(dest, "summary.json")))
+            self.assertFalse(os.path.exists(os.path.join(dest, "g", "fit.json")))
+            self.assertEqual(sorted(os.listdir(os.path.join(dest, "state"))),
+                             sorted(f"g.{r['run']}.creep.json" for r in rows))
+            self.assertTrue(os.path.exists(os.path.join(dest, "g", rows[0]["run"], "contacts.json")))
+            a = checks.Checks(out, "g", None, None)
+            a.c2_c3_strain("g")
+            b = checks.Checks(dest, "g", None, None)
+            b.c2_c3_strain("g")
+            self.assertEqual(json.dumps(a.results), json.dumps(b.results))
+            r = data.Run(dest, "g", {"run": rows[0]["run"], "kind": "main"})
+            self.assertEqual(r.contact_changes(TAU1)["broken_0_100"], 2)
+
+
 class XiBeyondFirstPeak(unittest.TestCase):
     def test_a_negative_bin_below_contact_does_not_set_it(self):
         # C = NaN below 0.75, -0.1 in the bin of overlapping pairs (0.875), a peak at 1.125, then linear
