@@ -183,6 +183,10 @@ if(TARGET creepkit_python AND TARGET creepkit-analyze AND TARGET creepkit-creep)
                    --threads 1 --quiet)
   set_tests_properties(python_module_trajectory PROPERTIES LABELS python FIXTURES_SETUP creepkit_module)
   file(MAKE_DIRECTORY ${_work})
+  # The figure scripts read an analysis from its CSV tables as from its HDF5 file (scripts/plots/analysis_tables.py).
+  add_test(NAME python_plot_tables COMMAND /usr/bin/python3 -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_tables.py)
+  set_tests_properties(python_plot_tables PROPERTIES LABELS python TIMEOUT 900
+                       FIXTURES_REQUIRED creepkit_module ENVIRONMENT "${_env}")
   file(GLOB _suites CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/module/test_*.py)
   foreach(_suite IN LISTS _suites)
     get_filename_component(_name ${_suite} NAME_WE)

@@ -1,6 +1,7 @@
 """Shared helpers of the creepkit figure scripts (scripts/plots/fig*.py).
 
-Loading: creepkit-analyze result files (layout: docs/analysis-output.md), creepkit-fit JSON files
+Loading: creepkit-analyze result files (layout: docs/analysis-output.md) or the directory of their CSV tables
+(analysis_tables.py: what the tables hold and lack), creepkit-fit JSON files
 (docs/fit-and-export.md) and creepkit H5MD trajectories (docs/file-format.md). Every loader turns a missing
 file, dataset or key into `PlotError` with one line naming the file and the dataset; `run()` prints it as
 `<script>: error: <message>` and exits with status 1.
@@ -96,10 +97,14 @@ def save(fig, prefix, name):
     return paths
 
 
+TABLES_NOTE = ("An ANALYSIS.h5 may also be given as the directory of its CSV tables (creepkit-analyze --csv, plain or\n"
+               "gzipped): the same numbers, without the per-grain data, frame kinds and attributes.")
+
+
 def parser(description, needs, epilog=None):
     """An argparse parser whose description says which files the figure needs; adds --out."""
     p = argparse.ArgumentParser(
-        description=description + "\n\nNeeds:\n" + needs,
+        description=description + "\n\nNeeds:\n" + needs + "\n" + TABLES_NOTE,
         epilog=epilog,
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", required=True, metavar="PREFIX",
@@ -222,8 +227,19 @@ class Analysis:
         return self.get("pairs/t_b") - self.get("pairs/t_a")
 
 
+def open_analysis(path):
+    """Analysis of an HDF5 file, or TableAnalysis of a directory of its CSV tables (creepkit-analyze --csv)."""
+    if os.path.isdir(path):
+        from analysis_tables import TableAnalysis, TableError
+        try:
+            return TableAnalysis(path)
+        except TableError as e:
+            raise PlotError(str(e)) from None
+    return Analysis(path)
+
+
 def open_analyses(paths):
-    return [Analysis(p) for p in paths]
+    return [open_analysis(p) for p in paths]
 
 
 # ----------------------------------------------------------------------------------------------- fit JSON
@@ -255,7 +271,8 @@ def load_fits(paths):
 
 def fit_run(fit, analysis_path):
     """The entry of fit["runs"] whose "input" is the analysis file: same string, same real path, or (if
-    unique) the same base name. None if there is none."""
+    unique) the same base name; for a directory of tables RUN/NAME_csv, the unique input RUN/NAME.h5 of the
+    same run name. None if there is none."""
     if fit is None:
         return None
     runs = fit["runs"]
@@ -269,8 +286,15 @@ def fit_run(fit, analysis_path):
         if isinstance(inp, str) and (os.path.realpath(inp) == real
                                      or os.path.realpath(os.path.join(base, inp)) == real):
             return r
-    same = [r for r in runs if isinstance(r.get("input"), str)
-            and os.path.basename(r["input"]) == os.path.basename(analysis_path)]
+    if os.path.isdir(analysis_path):
+        # the tables of RUN/uniform.h5 are RUN/uniform_csv (creepkit-study's layout)
+        run, table = os.path.split(os.path.abspath(analysis_path))
+        same = [r for r in runs if isinstance(r.get("input"), str)
+                and os.path.basename(os.path.dirname(r["input"])) == os.path.basename(run)
+                and os.path.splitext(os.path.basename(r["input"]))[0] + "_csv" == table]
+    else:
+        same = [r for r in runs if isinstance(r.get("input"), str)
+                and os.path.basename(r["input"]) == os.path.basename(analysis_path)]
     return same[0] if len(same) == 1 else None
 
 
@@ -345,7 +369,7 @@ def run_infos(paths, fit_path=None, tau1=None, sigma_ext=None, need_tau1=False, 
         raise PlotError(f"--sigma-ext has {len(sigma_ext)} values for {len(paths)} analysis files")
     infos = []
     for k, p in enumerate(paths):
-        a = Analysis(p)
+        a = open_analysis(p)
         ri = RunInfo(a, fit, tau1, None if sigma_ext is None else sigma_ext[k])
         if need_fit and ri.fit is None:
             raise PlotError(f"{fit_path}: no run with \"input\" = {p}")
@@ -417,7 +441,7 @@ def interval_label(analysis, k, tau1):
 def inset_series(analysis, inset_path, name, ref_t_a):
     """(dt, values) for an inset against Delta t: every pair of `inset_path` (or of the main file) that
     starts at the same t_a as the drawn intervals, sorted by dt."""
-    src = Analysis(inset_path) if inset_path else analysis
+    src = open_analysis(inset_path) if inset_path else analysis
     ta = src.get("pairs/t_a")
     tb = src.get("pairs/t_b")
     v = src.get(name)

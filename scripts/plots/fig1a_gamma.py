@@ -21,7 +21,8 @@ NEEDS = """\
 def main(argv=None):
     p = cp.parser(__doc__, NEEDS)
     p.add_argument("analysis", nargs="+", metavar="ANALYSIS.h5")
-    p.add_argument("--fit", required=True, metavar="FIT.json", help="creepkit-fit JSON")
+    p.add_argument("--fit", required=True, nargs="+", metavar="FIT.json",
+                   help="creepkit-fit JSON (several: their runs joined)")
     p.add_argument("--tau1", type=float, help="one tau_1 [t_0] for every run instead of each run's fitted one")
     p.add_argument("--sigma-ext", type=cp.float_list, metavar="S1,S2,...",
                    help="sigma_ext [Y] per file, if neither the fit nor the files record it")
@@ -30,6 +31,7 @@ def main(argv=None):
     a = p.parse_args(argv)
     cp.style()
     infos = cp.run_infos(a.analysis, a.fit, a.tau1, a.sigma_ext, need_tau1=True, need_fit=True)
+    fits = ", ".join(a.fit)
     infos.sort(key=lambda ri: (ri.sigma_ext is None, ri.sigma_ext or 0.0))
     colours = cp.colours_by_sigma(infos)
     fig, ax = plt.subplots()
@@ -49,9 +51,9 @@ def main(argv=None):
         color, label = colours[k]
         pts, = ax.plot(x, g[keep], "o", color=color, mfc="none", label=label)
         pts.set_gid(f"data:{an.path}")
-        par = cp.creep_params(ri.fit, f"{a.fit} run {an.path}")
+        par = cp.creep_params(ri.fit, f"{fits} run {an.path}")
         if par is None:
-            cp.warn(f"{a.fit}: no finite creep-law parameters for {an.path}: data drawn without a fit")
+            cp.warn(f"{fits}: no finite creep-law parameters for {an.path}: data drawn without a fit")
         else:
             tt = np.geomspace(t[keep].min(), t[keep].max(), 200)
             conv = ri.fit["creep_law"].get("converged", True)

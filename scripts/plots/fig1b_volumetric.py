@@ -22,7 +22,8 @@ NEEDS = """\
 def main(argv=None):
     p = cp.parser(__doc__, NEEDS)
     p.add_argument("analysis", nargs="+", metavar="ANALYSIS.h5")
-    p.add_argument("--fit", metavar="FIT.json", help="creepkit-fit JSON (tau_1 and sigma_ext per run)")
+    p.add_argument("--fit", nargs="+", metavar="FIT.json",
+                   help="creepkit-fit JSON (tau_1 and sigma_ext per run; several: their runs joined)")
     p.add_argument("--tau1", type=float, help="one tau_1 [t_0] for every run")
     p.add_argument("--sigma-ext", type=cp.float_list, metavar="S1,S2,...", help="sigma_ext [Y] per file")
     p.add_argument("--linear-t", action="store_true", help="linear time axis (default: log)")
@@ -35,7 +36,7 @@ def main(argv=None):
     have_tau = all(ri.tau1 for ri in infos)
     if a.fit and not have_tau:
         missing = [ri.analysis.path for ri in infos if not ri.tau1]
-        raise cp.PlotError(f"{a.fit}: no tau_1 for {missing[0]}")
+        raise cp.PlotError(f"{', '.join(a.fit)}: no tau_1 for {missing[0]}")
     infos.sort(key=lambda ri: (ri.sigma_ext is None, ri.sigma_ext or 0.0))
     colours = cp.colours_by_sigma(infos)
     fig, ax = plt.subplots(figsize=(5.4, 4.0))
