@@ -55,7 +55,8 @@ for g in "$OUT"/*/; do
         *) cp -p "$r/$f" "$DEST/$name/$run/$f" ;;
       esac
     done
-    if [ -f "$r/traj.h5" ] && [ -f "$g/tau1.json" ]; then
+    # the contact changes of a finished creep step only (a running one's trajectory is still being written)
+    if [ -f "$r/traj.h5" ] && [ -f "$g/tau1.json" ] && [ -f "$OUT/state/$name.$run.creep.json" ]; then
       tau1=$(/usr/bin/python3 -c "import json,sys; print(repr(json.load(open(sys.argv[1]))['tau1']))" "$g/tau1.json")
       mkdir -p "$DEST/$name/$run"
       /usr/bin/python3 "$(dirname "$0")/reproduction_data.py" contacts "$r" "$tau1" > "$DEST/$name/$run/contacts.json.tmp"

@@ -288,6 +288,9 @@ class CollectAPiece(unittest.TestCase):
                     with open(os.path.join(out, "state", f"g.{row['run']}.{step}.json"), "w") as f:
                         json.dump(stamp, f)
             write_contacts(os.path.join(out, "g", rows[0]["run"], "traj.h5"))
+            # a run whose creep step is still running: its trajectory is not read
+            os.makedirs(os.path.join(out, "g", "running"))
+            write_contacts(os.path.join(out, "g", "running", "traj.h5"))
             with open(os.path.join(out, "state", "g.fit.json"), "w") as f:
                 json.dump({"wall_seconds": 1.0}, f)
             with open(os.path.join(out, "g", "tau1.json"), "w") as f:
@@ -299,6 +302,7 @@ class CollectAPiece(unittest.TestCase):
             self.assertEqual(sorted(os.listdir(os.path.join(dest, "state"))),
                              sorted(f"g.{r['run']}.creep.json" for r in rows))
             self.assertTrue(os.path.exists(os.path.join(dest, "g", rows[0]["run"], "contacts.json")))
+            self.assertFalse(os.path.exists(os.path.join(dest, "g", "running")))
             a = checks.Checks(out, "g", None, None)
             a.c2_c3_strain("g")
             b = checks.Checks(dest, "g", None, None)
