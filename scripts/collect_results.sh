@@ -2,8 +2,9 @@
 # Copies the small outputs of a creepkit-study run into a directory meant for git (docs/reproduction.md):
 #   scripts/collect_results.sh [--piece] OUTDIR DEST
 # --piece: OUTDIR ran a part of a study (a subset INI, docs/reproduction.md "Order") and DEST gathers the
-# parts: only the runs, their stamps and the packings' summaries are copied, not summary.csv/json nor the
-# group's fit files, which cover that part alone. scripts/reproduction_checks.py then rebuilds the rows from
+# parts: only the runs (the pilot is one), their stamps and the packings' summaries are copied, not
+# summary.csv/json nor the group's fit files, which cover that part alone. Refused when DEST holds a
+# summary.json or a group's tau1.json that differs from the piece's. scripts/reproduction_checks.py then rebuilds the rows from
 # the stamps and joins the fits made over DEST's runs (scripts/reproduction_data.py).
 # Kept: summary.csv/json; per group tau1.json, the fits (JSON, CSV), the jamming summaries of packings the
 # study made; per run the macroscopic series and the per-pair statistics of its analyses as gzipped CSV
@@ -17,16 +18,44 @@ if [ "${1:-}" = --piece ]; then PIECE=1; shift; fi
 OUT=${1:?usage: collect_results.sh [--piece] OUTDIR DEST}
 DEST=${2:?usage: collect_results.sh [--piece] OUTDIR DEST}
 mkdir -p "$DEST"
-[ $PIECE = 1 ] || cp -p "$OUT"/summary.csv "$OUT"/summary.json "$DEST"/
+if [ $PIECE = 1 ]; then
+  # pieces are scored from the stamps; a complete study's summary.json in DEST would hide them
+  if [ -f "$DEST/summary.json" ]; then
+    echo "collect_results.sh: error: $DEST/summary.json: DEST holds a complete study's summary; a piece cannot be added" >&2
+    exit 1
+  fi
+  # every piece of a study times its runs in the same tau_1
+  for t in "$OUT"/*/tau1.json; do
+    [ -f "$t" ] || continue
+    d="$DEST/$(basename "$(dirname "$t")")/tau1.json"
+    if [ -f "$d" ] && ! cmp -s "$t" "$d"; then
+      echo "collect_results.sh: error: $t differs from $d (a piece of another study?)" >&2
+      exit 1
+    fi
+  done
+else
+  cp -p "$OUT"/summary.csv "$OUT"/summary.json "$DEST"/
+fi
 mkdir -p "$DEST/state"
 for s in "$OUT"/state/*.json; do
   [ -f "$s" ] || continue
   b=$(basename "$s" .json)
   case $b in *.started) continue ;; esac
-  # a piece keeps the stamps of its runs (GROUP.RUN.STEP), not those of its group steps (GROUP.fit, ...)
-  grp=${b%%.*}; rest=${b#*.}; run=${rest%.*}
-  if [ $PIECE = 1 ] && { [ "$rest" = "$run" ] || [ ! -d "$OUT/$grp/$run" ]; }; then continue; fi
-  cp -p "$s" "$DEST/state/"
+  # a piece keeps the stamps of its runs (GROUP.RUN.STEP), not those of its group steps (GROUP.fit,
+  # GROUP.jam.SEED, ...); group names may hold dots, so the group is the longest prefix with a directory
+  keep=0
+  if [ $PIECE = 0 ]; then keep=1; else
+    grp=$b
+    while [[ $grp == *.* ]]; do
+      grp=${grp%.*}
+      if [ -d "$OUT/$grp" ]; then
+        rest=${b#"$grp".}; run=${rest%.*}
+        [ "$rest" != "$run" ] && [ -d "$OUT/$grp/$run" ] && keep=1
+        break
+      fi
+    done
+  fi
+  [ $keep = 1 ] && cp -p "$s" "$DEST/state/"
 done
 for g in "$OUT"/*/; do
   g=${g%/}

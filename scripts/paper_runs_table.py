@@ -11,7 +11,8 @@ command; 2 for Heun), CPU and wall seconds and peak memory of the creep step's l
 after a stop counts only its last part; "—" without a stamp). Times in t_0; tau_1 from
 RESULTS_DIR/GROUP/tau1.json when it is there, else --tau1. The windows are in tau_1, as pairs (a, b):
 (1, 10), (10, 100), (110, 1100) by default; each slope is (gamma(b) - gamma(a)) / ln(b/a) / gamma(end), at
-the samples nearest a tau_1 and b tau_1. The last row sums the cost columns over the runs (the largest peak).
+the samples nearest a tau_1 and b tau_1. The last row sums the cost columns over the stamped runs (the largest
+peak); † marks a run resumed from a checkpoint, whose CPU and wall seconds cover its last piece.
 rise = (eps_v(end) - eps_v,min) / |eps_v,min| (0 when the minimum is
 the last sample).
 """
@@ -55,22 +56,28 @@ def cost(stamp):
     integ = cmd[cmd.index("--integrator") + 1] if "--integrator" in cmd else "heun"
     stages = int(integ.split(":")[1]) if integ.startswith("rkc2:") else 2
     steps = int(j["final_step"])
-    return steps, steps * stages, float(j["cpu_seconds"]), float(j["wall_seconds"]), float(j["peak_rss_mb"])
+    resumed = float(j.get("steps_run", steps)) < steps
+    return steps, steps * stages, float(j["cpu_seconds"]), float(j["wall_seconds"]), float(j["peak_rss_mb"]), resumed
 
 
 def cost_cells(c):
+    """Table cells of a cost; † marks the CPU and wall seconds of a run resumed from a checkpoint (its last
+    piece only)."""
     if c is None:
         return ["—"] * 5
-    return [f"{c[0]}", f"{c[1]}", f"{c[2]:.0f}", f"{c[3]:.0f}", f"{c[4]:.0f}"]
+    mark = " †" if c[5] else ""
+    return [f"{c[0]}", f"{c[1]}", f"{c[2]:.0f}{mark}", f"{c[3]:.0f}{mark}", f"{c[4]:.0f}"]
 
 
 def total_row(costs):
     """Sums of steps, evaluations, CPU and wall seconds over the stamped runs; the largest peak."""
     have = [c for c in costs if c is not None]
+    resumed = sum(1 for c in have if c[5])
     cells = ["—"] * 5 if not have else [f"{sum(c[0] for c in have)}", f"{sum(c[1] for c in have)}",
                                         f"{sum(c[2] for c in have):.0f}", f"{sum(c[3] for c in have):.0f}",
                                         f"{max(c[4] for c in have):.0f} (largest)"]
-    return f"| total, {len(costs)} runs | | | | | | {' | '.join(cells)} |"
+    note = f"; CPU and wall: {resumed} runs (†) count their last piece only" if resumed else ""
+    return f"| total, {len(have)} stamped runs{note} | | | | | | {' | '.join(cells)} |"
 
 
 def row(name, path, tau1, windows, c):

@@ -9,7 +9,8 @@ Reads OUTDIR/summary.json (run status, kinds), OUTDIR/GROUP/tau1.json, OUTDIR/GR
 uniform.h5 (/macro: gamma, eps_v, eps_xx, eps_transverse against time), log.h5 (mean rates at t_mid) and
 intervals.h5 (std and alpha of eps_xx,i, xi, from t_a = 20 tau_1). OUTDIR may also be a collected results
 directory (scripts/collect_results.sh, e.g. results/paper-dc0.05): then the same numbers come from its CSV
-tables and step stamps (scripts/reproduction_data.py says which, and what the tables lack). Only runs with status "done" enter
+tables and step stamps (scripts/reproduction_data.py says which, what the tables lack, and when a collected run
+counts as done; a collected directory lists only the runs it holds). Only runs with status "done" enter
 the checks; the others are listed with the t/tau_1 they reached. Curves are averaged over the packings of
 each sigma_ext on a common log grid of t/tau_1. Every criterion is printed with the numbers it judges, and
 was fixed before the runs were looked at (docs/reproduction.md "Criteria").
@@ -121,12 +122,14 @@ class Checks:
     def c1_gamma(self, group):
         runs, tau1 = self.group_runs(group), self.tau1(group)
         fits = self.fit_runs(group)
-        conv, r2 = [], []
+        conv, r2, unfitted = [], [], []
         for r in runs:
             f = fits.get(r.name)
             if f:
                 conv.append(bool(f["creep_law"].get("converged")))
                 r2.append(float(f["creep_law"].get("r2", float("nan"))))
+            else:
+                unfitted.append(r.name)  # a finished run no fit file holds: counted as not converged
         per = {}
         for s, rs in self.by_sigma(runs).items():
             g = mean_curve(rs, tau1, "gamma", [1, 10, 30, 100])
@@ -139,10 +142,11 @@ class Checks:
         spread = max(gs) / min(gs) - 1.0 if gs else float("nan")
         late = [v["late_growth_10_100"] for v in per.values()]
         ratio = [v["log_slope_ratio"] for v in per.values()]
-        ok = (bool(conv) and all(conv) and min(r2) >= 0.99 and min(late) >= 0.05 and
+        ok = (bool(conv) and all(conv) and not unfitted and min(r2) >= 0.99 and min(late) >= 0.05 and
               all(0.5 <= x <= 2.0 for x in ratio) and spread < 0.25)
         self.add(1, f"gamma(t) in {group}: fast rise on tau_1, then logarithmic growth; gamma ~ sigma_ext", ok,
-                 {"fits_converged": f"{sum(conv)}/{len(conv)}", "min_r2": min(r2) if r2 else None,
+                 {"fits_converged": f"{sum(conv)}/{len(runs)}", "runs_without_fit": unfitted,
+                  "min_r2": min(r2) if r2 else None,
                   "per_sigma": per, "spread_gamma100_over_sigma": spread},
                  "every Eq. 3 fit converged with R^2 >= 0.99; gamma grows by >= 5% of gamma(100 tau_1) from 10 to "
                  "100 tau_1 at a steady log slope (slope over 30-100 tau_1 / slope over 10-30 tau_1 in [0.5, 2]); "
@@ -256,21 +260,24 @@ class Checks:
             runs = self.group_runs(g)
             if not runs:
                 continue
-            a, r2 = {}, []
+            a, r2, unfitted = {}, [], []
             for r in runs:
                 f = fits.get(r.name)
                 if f and "s_vs_gamma" in f:
                     a.setdefault(r.sigma, []).append(float(f["s_vs_gamma"]["a"]))
                     r2.append(float(f["s_vs_gamma"]["r2"]))
+                else:
+                    unfitted.append(r.name)
             a = dict(sorted(a.items()))
             am = {s: float(np.mean(v)) for s, v in a.items()}
             over = {s: am[s] / s for s in am}
             spread = max(over.values()) / min(over.values()) - 1.0 if over else float("nan")
             per_group[g] = {"pressure": float(runs[0].row["pressure"]), "a_mean": am, "a_over_sigma": over,
                             "packings": {s: len(v) for s, v in a.items()}, "spread_a_over_sigma": spread,
-                            "min_r2": min(r2) if r2 else None, "monotone_in_sigma":
+                            "min_r2": min(r2) if r2 else None, "runs_without_fit": unfitted, "monotone_in_sigma":
                             all(x < y for x, y in zip(list(am.values()), list(am.values())[1:]))}
         ok = bool(per_group) and all(v["min_r2"] is not None and v["min_r2"] >= 0.98 and v["monotone_in_sigma"]
+                                     and not v["runs_without_fit"]
                                      and v["spread_a_over_sigma"] < 0.2 for v in per_group.values())
         steeper = None
         if self.main in per_group and self.other in per_group:

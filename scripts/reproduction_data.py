@@ -10,8 +10,8 @@ Two layouts hold the same numbers:
   time, cost) and the tables (gamma at the end), and the pairs behind each bin of C_gamma come from
   correlation.csv or, for runs analysed before creepkit-analyze wrote them, from pair_count/GROUP/RUN/.
 
-The CSV tables are written with 17 significant digits, so every number taken from them equals the HDF5
-value bit for bit. Two things are not in the tables. The contact network is in traj.h5 only: the collector
+The CSV tables hold every double exactly (the shortest decimal that reads back as it), so every number taken
+from them equals the HDF5 value bit for bit. Two things are not in the tables. The contact network is in traj.h5 only: the collector
 keeps the contact changes the checks report in RUN/contacts.json (`reproduction_data.py contacts RUN_DIR
 TAU1`), and a run without one reports them as unavailable. The half cell width w_min/2 of the correlation
 (an attribute of intervals.h5) is not kept, so xi / (w_min/2) is NaN. For each run the HDF5 file is used
@@ -184,44 +184,92 @@ def option(argv, name):
     return argv[argv.index(name) + 1] if name in argv and argv.index(name) + 1 < len(argv) else None
 
 
-def rows_from_stamps(outdir):
-    """The study's rows, rebuilt from a collected directory: one per creep stamp state/GROUP.RUN.creep.json.
-    A run is done when its creep step reached --duration and its uniform table is there."""
-    rows = []
-    for path in sorted(glob.glob(os.path.join(outdir, "state", "*.creep.json"))):
-        group, run = os.path.basename(path)[:-len(".creep.json")].split(".", 1)
-        st = load_json(path)
-        argv = shlex.split(st["command"])
-        kind = run_kind(run)
-        t1p = os.path.join(outdir, group, "tau1.json")
-        t1 = load_json(t1p) if os.path.exists(t1p) else {}
-        tau1 = t1.get("tau1", float("nan"))
-        duration = float(option(argv, "--duration") or "nan")
-        sigma = float(option(argv, "--sigma-ext") or "nan")
-        row = {"group": group, "kind": kind, "run": run, "pressure": t1.get("pressure", float("nan")),
-               "sigma_ext": sigma, "packing": packing_label(run, kind), "tau1": tau1,
-               "D_c": float(option(argv, "--D-c") or "nan"), "duration": duration,
-               "t_final": st.get("final_time"), "t_over_tau1": st.get("final_time", float("nan")) / tau1,
-               "steps": st.get("final_step")}
-        r = Run(outdir, group, row)
-        try:
-            m = r.macro()
-            row["gamma_final"] = float(m["gamma"][-1])
-            row["eps_v_final"] = float(m["eps_v"][-1])
-            have_table = True
-        except OSError:
-            have_table = False
-        done = have_table and math.isfinite(duration) and st.get("final_time", 0.0) >= duration * (1 - 1e-9)
-        row["status"] = "done" if done else "not run"
-        wall, rss = 0.0, 0.0
-        for s in glob.glob(os.path.join(outdir, "state", f"{group}.{run}.*.json")):
-            if s.endswith(".started.json"):
-                continue
+def split_step(outdir, name):
+    """(group, rest) of a stamp name GROUP.REST: the longest GROUP with a directory OUTDIR/GROUP (group and
+    run names may both hold dots, e.g. sens-dc0.1_...); None if no directory matches."""
+    parts = name.split(".")
+    for k in range(len(parts) - 1, 0, -1):
+        group = ".".join(parts[:k])
+        if os.path.isdir(os.path.join(outdir, group)):
+            return group, ".".join(parts[k:])
+    return None
+
+
+def analyses_of(kind):
+    """The analyses creepkit-study runs for a run of this kind (the Delta t check and the pilot: uniform only)."""
+    return ("uniform",) if kind in ("dt-check", "pilot") else ("uniform", "log", "intervals")
+
+
+def run_status(outdir, group, run, kind, creep, duration):
+    """"done" when the creep step reached its duration and every analysis of the run finished after it;
+    "incomplete" otherwise (an analysis missing, or older than the creep step: a re-run left stale tables)."""
+    if not (math.isfinite(duration) and creep.get("final_time", 0.0) >= duration * (1 - 1e-9)):
+        return "incomplete"
+    for a in analyses_of(kind):
+        p = os.path.join(outdir, "state", f"{group}.{run}.analyze-{a}.json")
+        if not os.path.exists(p) or str(load_json(p).get("finished", "")) < str(creep.get("finished", "")):
+            return "incomplete"
+        if not any(os.path.exists(os.path.join(outdir, group, run, f"{a}_csv", t)) for t in ("pairs.csv", "pairs.csv.gz")):
+            return "incomplete"
+    return "done"
+
+
+def dt_check_rel_diff(dt_run, main_run):
+    """max |gamma_dt - gamma_main| / max |gamma_main| at the times both have (to 1e-9 relative), as
+    creepkit-study's summary computes it."""
+    a, b = dt_run.macro(), main_run.macro()
+    j = np.searchsorted(b["time"], a["time"] * (1 - 1e-9))
+    ok = j < len(b["time"])
+    j, ta, ga = j[ok], a["time"][ok], a["gamma"][ok]
+    same = np.abs(b["time"][j] - ta) <= 1e-9 * np.maximum(1.0, ta)
+    gb = b["gamma"][j][same]
+    gmax = float(np.max(np.abs(gb))) if gb.size else 0.0
+    return float(np.max(np.abs(ga[same] - gb))) / gmax if gmax > 0 else float("nan")
+
+
+def row_from_stamp(outdir, group, run, st):
+    argv = shlex.split(st["command"])
+    kind = run_kind(run)
+    t1p = os.path.join(outdir, group, "tau1.json")
+    t1 = load_json(t1p) if os.path.exists(t1p) else {}
+    d_c = float(option(argv, "--D-c") or "nan")
+    # a D_c sensitivity run (sens-dcF_...) is timed in its own tau_1 = F tau_1, as creepkit-study does
+    factor = float(run.split("_")[0][len("sens-dc"):]) if run.startswith("sens-dc") else 1.0
+    tau1 = t1.get("tau1", float("nan")) * factor
+    duration = float(option(argv, "--duration") or "nan")
+    row = {"group": group, "kind": kind, "run": run, "pressure": t1.get("pressure", float("nan")),
+           "sigma_ext": float(option(argv, "--sigma-ext") or "nan"), "packing": packing_label(run, kind),
+           "tau1": tau1, "D_c": d_c, "duration": duration, "t_final": st.get("final_time"),
+           "t_over_tau1": st.get("final_time", float("nan")) / tau1, "steps": st.get("final_step"),
+           "status": run_status(outdir, group, run, kind, st, duration)}
+    if row["status"] == "done":
+        m = Run(outdir, group, row).macro()
+        row["gamma_final"], row["eps_v_final"] = float(m["gamma"][-1]), float(m["eps_v"][-1])
+    wall, rss = 0.0, 0.0
+    for s in glob.glob(os.path.join(outdir, "state", f"{group}.{run}.*.json")):
+        if not s.endswith(".started.json"):
             j = load_json(s)
             wall += float(j.get("wall_seconds", 0.0))
             rss = max(rss, float(j.get("peak_rss_mb", 0.0)))
-        row["wall_seconds"], row["peak_rss_mb"] = wall, rss
-        rows.append(row)
+    row["wall_seconds"], row["peak_rss_mb"] = wall, rss
+    return row
+
+
+def rows_from_stamps(outdir):
+    """The study's rows, rebuilt from a collected directory: one per creep stamp state/GROUP.RUN.creep.json
+    (a collected directory holds the runs whose creep step finished; see run_status for "done")."""
+    rows = []
+    for path in sorted(glob.glob(os.path.join(outdir, "state", "*.creep.json"))):
+        split = split_step(outdir, os.path.basename(path)[:-len(".creep.json")])
+        if split is None:
+            raise OSError(f"{path}: no group directory in {outdir} for this stamp")
+        rows.append(row_from_stamp(outdir, *split, load_json(path)))
+    for r in rows:
+        if r["kind"] == "dt-check" and r["status"] == "done":
+            main = [m for m in rows if m["group"] == r["group"] and m["kind"] == "main" and m["status"] == "done"
+                    and m["packing"] == r["packing"] and m["sigma_ext"] == r["sigma_ext"]]
+            if main:
+                r["dt_check_rel_diff"] = dt_check_rel_diff(Run(outdir, r["group"], r), Run(outdir, r["group"], main[0]))
     return rows
 
 

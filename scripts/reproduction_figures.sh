@@ -22,6 +22,15 @@ PY=/usr/bin/python3
 P=$(dirname "$0")/plots
 export MPLBACKEND=Agg HDF5_USE_FILE_LOCKING=FALSE
 mkdir -p "$FIG"
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+# into NAME CMD...: the lines CMD prints, as the array NAME; a failing CMD stops the script (a process
+# substitution would hide its status)
+into() {
+  local name=$1; shift
+  "$@" > "$TMP/lines" || { echo "reproduction_figures: error: $1 failed" >&2; exit 1; }
+  mapfile -t "$name" < "$TMP/lines"
+}
 
 # The complete main runs of a group (status "done" in summary.json): runs_of GROUP gives its first packing's,
 # in sigma order; runs_of GROUP SIGMA gives that sigma_ext's on every packing (the packings' spread and mean).
@@ -51,14 +60,14 @@ fits_of() {
   if [ -f "$OUT/$1/fit.json" ]; then echo "$OUT/$1/fit.json"; else ls "$OUT/$1"/fit_partial*.json; fi
 }
 
-mapfile -t main_runs < <(runs_of "$MAIN")
+into main_runs runs_of "$MAIN"
 if [ ${#main_runs[@]} -eq 0 ]; then
   echo "reproduction_figures: error: no complete main run of group $MAIN in $OUT" >&2
   exit 1
 fi
 G="$OUT/$MAIN"
 TAU1=$(tau1_of "$MAIN")
-mapfile -t FIT < <(fits_of "$MAIN")
+into FIT fits_of "$MAIN"
 uniform=()
 for r in "${main_runs[@]}"; do uniform+=("$(an "$G/$r" uniform)"); done
 shown=""
@@ -71,10 +80,10 @@ $PY "$P/fig1b_volumetric.py" "${uniform[@]}" --fit "${FIT[@]}" --tau1 "$TAU1" --
 # Fig. 1b over the packings: eps_v at one sigma_ext on every packing of each pressure, and their mean.
 for pair in "$MAIN:$SHOWN" "$OTHER:$OTHER_SHOWN"; do
   grp=${pair%%:*}; sig=${pair#*:}
-  mapfile -t at_sigma < <(runs_of "$grp" "$sig")
+  into at_sigma runs_of "$grp" "$sig"
   [ ${#at_sigma[@]} -gt 0 ] || continue
   files=(); for r in "${at_sigma[@]}"; do files+=("$(an "$OUT/$grp/$r" uniform)"); done
-  mapfile -t gfit < <(fits_of "$grp")
+  into gfit fits_of "$grp"
   echo "== Fig. 1b over the packings: ${#files[@]} runs of $grp at sigma_ext = $sig"
   $PY "$P/fig1b_volumetric.py" "${files[@]}" --fit "${gfit[@]}" --tau1 "$(tau1_of "$grp")" --mean \
       --out "$FIG/fig1b_packings_$grp"
@@ -89,26 +98,26 @@ $PY "$P/fig2b_pdfs.py" "$(an "$shown" intervals)" --tau1 "$TAU1" --out "$FIG/fig
 $PY "$P/fig2c_correlation.py" "$(an "$shown" intervals)" --tau1 "$TAU1" --out "$FIG/fig2c_correlation"
 $PY "$P/fig3a_rates.py" "$(an "$shown" log)" --tau1 "$TAU1" --out "$FIG/fig3a_rates"
 
-mapfile -t other_runs < <(runs_of "$OTHER")
+into other_runs runs_of "$OTHER"
 # Each pressure's runs are fitted in their own group's tau_1 (S over t >= 2 tau_1 of that group); from tables
 # (no HDF5 file to fit) the group's own fits are used, made the same way (docs/reproduction.md).
 fit3b() {  # GROUP ANALYSIS...: prints the fit files to draw with
   local grp=$1; shift
   if [[ $1 == *.h5 ]]; then
     "$BUILD/bin/creepkit-fit" "$@" -o "$FIG/fit3b_$grp.json" --csv "$FIG/fit3b_$grp.csv" \
-        --tau1 "$(tau1_of "$grp")" --allow-unconverged -q >&2
+        --tau1 "$(tau1_of "$grp")" --allow-unconverged -q >&2 || return 1
     echo "$FIG/fit3b_$grp.json"
   else
     fits_of "$grp"
   fi
 }
 both=("${uniform[@]}")
-mapfile -t fits < <(fit3b "$MAIN" "${uniform[@]}")
+into fits fit3b "$MAIN" "${uniform[@]}"
 focus=$MAIN
 if [ ${#other_runs[@]} -gt 0 ]; then
   other=()
   for r in "${other_runs[@]}"; do other+=("$(an "$OUT/$OTHER/$r" uniform)"); done
-  mapfile -t more < <(fit3b "$OTHER" "${other[@]}")
+  into more fit3b "$OTHER" "${other[@]}"
   both+=("${other[@]}")
   fits+=("${more[@]}")
   focus=$OTHER

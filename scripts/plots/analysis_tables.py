@@ -2,8 +2,8 @@
 
 `creepkit-analyze … --csv DIR` writes DIR/macro.csv, pairs.csv, and (where the analysis made them) pdf.csv
 and correlation.csv (docs/analysis-output.md); scripts/collect_results.sh keeps them gzipped. They hold
-every per-pair and macroscopic number of the HDF5 file with 17 significant digits, so a figure drawn from
-them is the figure of the HDF5 file. TableAnalysis answers the same dataset names as the HDF5 Analysis of
+every per-pair and macroscopic number of the HDF5 file exactly (the shortest decimal that reads back as the
+same double), so a figure drawn from them is the figure of the HDF5 file. TableAnalysis answers the same dataset names as the HDF5 Analysis of
 creepkit_plot.py. Not in the tables: the per-grain datasets (/grains/*: Fig. 2a needs the HDF5 file), the
 frame kinds (/macro/kind), the attributes (w_min/2 of the correlation) and the analysis options.
 
@@ -122,7 +122,12 @@ class TableAnalysis:
         if group == "stats":
             if key in ("pdf", "pdf_edges"):
                 return self._pdf("density" if key == "pdf" else "edges")
-            return self._column("pairs", key)
+            v = self._column("pairs", key)
+            if key == "S" and not np.isfinite(v).any():
+                # the HDF5 file has no /stats/S unless the pairs are uniformly spaced and consecutive
+                raise TableError(f"{self._t['pairs']['_path']}: S is nan for every pair (S needs uniformly spaced "
+                                 "consecutive pairs; the HDF5 file has no /stats/S then)")
+            return v
         if group == "correlation":
             if key == "r":
                 return self._column("correlation", "r")

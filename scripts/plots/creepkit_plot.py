@@ -287,11 +287,16 @@ def fit_run(fit, analysis_path):
                                      or os.path.realpath(os.path.join(base, inp)) == real):
             return r
     if os.path.isdir(analysis_path):
-        # the tables of RUN/uniform.h5 are RUN/uniform_csv (creepkit-study's layout)
+        # the tables of GROUP/RUN/uniform.h5 are GROUP/RUN/uniform_csv (creepkit-study's layout); fit batches may
+        # repeat a run with the same entry
         run, table = os.path.split(os.path.abspath(analysis_path))
+        key = (os.path.basename(os.path.dirname(run)), os.path.basename(run), table)
         same = [r for r in runs if isinstance(r.get("input"), str)
-                and os.path.basename(os.path.dirname(r["input"])) == os.path.basename(run)
-                and os.path.splitext(os.path.basename(r["input"]))[0] + "_csv" == table]
+                and (os.path.basename(os.path.dirname(os.path.dirname(r["input"]))),
+                     os.path.basename(os.path.dirname(r["input"])),
+                     os.path.splitext(os.path.basename(r["input"]))[0] + "_csv") == key]
+        distinct = {json.dumps({k: v for k, v in r.items() if k != "input"}, sort_keys=True) for r in same}
+        return same[0] if len(distinct) == 1 else None
     else:
         same = [r for r in runs if isinstance(r.get("input"), str)
                 and os.path.basename(r["input"]) == os.path.basename(analysis_path)]

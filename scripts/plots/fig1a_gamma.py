@@ -41,7 +41,9 @@ def main(argv=None):
         t = an.get("macro/time")
         g = an.get("macro/gamma")
         keep = t > 0
-        if a.log_frames_only and an.has("macro/kind"):
+        if a.log_frames_only:
+            if not an.has("macro/kind"):
+                raise cp.PlotError(f"{an.path}: --log-frames-only needs /macro/kind (not in the CSV tables)")
             kind = an.get("macro/kind")
             if np.any(kind & cp.KIND_LOG):
                 keep &= (kind & cp.KIND_LOG) != 0

@@ -3,7 +3,8 @@
 from its HDF5 file: on real creepkit-analyze output (the 64-grain creep trajectory of the Python module
 suites), every dataset the tables hold equals the file's bit for bit, NaN for NaN, plain and gzipped; what
 they do not hold is refused in one line naming it; a collected run gets sigma_ext and P from its stamp and
-tau1.json; a fit entry of RUN/uniform.h5 is found for RUN/uniform_csv.
+tau1.json; a fit entry of RUN/uniform.h5 is found for RUN/uniform_csv. The verdict scripts' run reader
+(scripts/reproduction_data.py) gives the same numbers from a run's tables as from its HDF5 files.
 
 Run (after the python_module_trajectory fixture): CREEPKIT_BIN_DIR=build/release/bin
 CREEPKIT_MODULE_WORK=build/release/tests/python_module /usr/bin/python3 tests/python/test_plot_tables.py
@@ -23,6 +24,9 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts", "plots"))
 import analysis_tables  # noqa: E402
 import creepkit_plot as cp  # noqa: E402
+
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import reproduction_data  # noqa: E402
 
 BIN = os.environ.get("CREEPKIT_BIN_DIR", os.path.join(ROOT, "build", "release", "bin"))
 WORK = os.environ.get("CREEPKIT_MODULE_WORK", "/tmp/creepkit_module_tests")
@@ -57,6 +61,7 @@ class Tables(unittest.TestCase):
         cls.tmp = tempfile.mkdtemp()
         cls.uniform = analyze(cls.tmp, "uniform", "--frames", "uniform")
         cls.intervals = analyze(cls.tmp, "intervals", "--t-a", "2", "--t-b", "6,10,20")
+        cls.log = analyze(cls.tmp, "log", "--frames", "log")
 
     @classmethod
     def tearDownClass(cls):
@@ -74,6 +79,27 @@ class Tables(unittest.TestCase):
         a, t = self.check(*self.uniform, MACRO + PAIRS + STATS + ["stats/S"])
         self.assertTrue(np.isfinite(a.get("stats/S")).all())  # uniform consecutive pairs: S defined
         self.check(*self.intervals, MACRO + PAIRS + STATS + CORR)
+
+    def test_the_verdict_scripts_read_a_run_from_its_tables_as_from_its_files(self):
+        with tempfile.TemporaryDirectory() as d:
+            full, tables = os.path.join(d, "study", "g", "r"), os.path.join(d, "results", "g", "r")
+            os.makedirs(full)
+            for h5, csv_dir in (self.uniform, self.intervals, self.log):
+                name = os.path.basename(h5)[:-3]
+                shutil.copy(h5, full)
+                shutil.copytree(csv_dir, os.path.join(full, name + "_csv"))
+                shutil.copytree(csv_dir, os.path.join(tables, name + "_csv"))
+            a = reproduction_data.Run(os.path.join(d, "study"), "g", {"run": "r", "kind": "main"})
+            b = reproduction_data.Run(os.path.join(d, "results"), "g", {"run": "r", "kind": "main"})
+            for what in ("macro", "intervals", "rates"):
+                x, y = getattr(a, what)(), getattr(b, what)()
+                keys = set(x) - {"w_min_half"}  # an attribute of intervals.h5, not in the tables
+                self.assertEqual(keys, set(y) - {"w_min_half"}, what)
+                for k in keys:
+                    with self.subTest(what=what, key=k):
+                        self.assertTrue(same(x[k], y[k]), f"{what} {k}")
+            self.assertTrue(np.isnan(b.intervals()["w_min_half"]))
+            self.assertGreater(a.intervals()["pair_count"].sum(), 0)
 
     def test_gzipped_tables_read_the_same(self):
         gz = os.path.join(self.tmp, "gz_csv")
@@ -112,9 +138,14 @@ class Tables(unittest.TestCase):
             t = cp.open_analysis(os.path.join(run, "uniform_csv"))
             self.assertEqual((t.sigma_ext(), t.pressure()), (2e-05, 1e-4))
             fit = {"runs": [{"input": "/elsewhere/p1e-4/sigma2e-05_x/uniform.h5", "tag": 1},
-                            {"input": "/elsewhere/p1e-4/other/uniform.h5", "tag": 2}], "_path": "/elsewhere/fit.json"}
+                            {"input": "/elsewhere/p1e-4/other/uniform.h5", "tag": 2},
+                            {"input": "/elsewhere/p2e-5/sigma2e-05_x/uniform.h5", "tag": 3},  # another group
+                            {"input": "/batch2/p1e-4/sigma2e-05_x/uniform.h5", "tag": 1}],  # a batch repeating it
+                   "_path": "/elsewhere/fit.json"}
             self.assertEqual(cp.fit_run(fit, os.path.join(run, "uniform_csv"))["tag"], 1)
             self.assertIsNone(cp.fit_run(fit, os.path.join(run, "log_csv")))
+            fit["runs"][3]["tag"] = 4  # two batches that disagree: no entry, not either of them
+            self.assertIsNone(cp.fit_run(fit, os.path.join(run, "uniform_csv")))
 
 
 if __name__ == "__main__":

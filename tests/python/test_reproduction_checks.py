@@ -111,7 +111,8 @@ class DilationWindow(unittest.TestCase):
 
 
 def write_table(path, columns):
-    """A gzipped CSV table as creepkit-analyze --csv writes it: 17 significant digits."""
+    """A gzipped CSV table; 17 significant digits hold every double exactly, as the shortest form creepkit-analyze
+    --csv writes does."""
     keys = list(columns)
     with gzip.open(path, "wt") as f:
         f.write(",".join(keys) + "\n")
@@ -119,28 +120,40 @@ def write_table(path, columns):
             f.write(",".join(f"{float(columns[k][i]):.17g}" for k in keys) + "\n")
 
 
-def collect(src, dest, x_end, unfinished=()):
-    """The study of write_study in the layout of a collected results directory: per run the macro table and
-    a creep stamp (final time = x_end tau_1, or half the duration for the runs in `unfinished`)."""
+def write_stamps(state, group, run, command, final_time, duration, stale=()):
+    """creepkit-study's stamps of a finished run: the creep step, then its three analyses (each `finished`
+    after the creep step's, except those in `stale`, which predate it: tables of an earlier creep)."""
+    with open(os.path.join(state, f"{group}.{run}.creep.json"), "w") as f:
+        json.dump({"command": command, "final_time": final_time, "final_step": 10, "wall_seconds": 3.0,
+                   "peak_rss_mb": 50.0, "finished": "2026-12-24T10:00:00Z"}, f)
+    for a in ("uniform", "log", "intervals"):
+        with open(os.path.join(state, f"{group}.{run}.analyze-{a}.json"), "w") as f:
+            json.dump({"wall_seconds": 1.0, "peak_rss_mb": 70.0,
+                       "finished": "2026-12-24T09:00:00Z" if a in stale else "2026-12-24T11:00:00Z"}, f)
+
+
+def collect(src, dest, x_end, short=(), stale=()):
+    """The study of write_study in the layout of a collected results directory: per run the macro table, the
+    pairs tables of its analyses and its stamps (creep final time = x_end tau_1, or half the duration for the
+    runs in `short`; the intervals analysis older than the creep step for the runs in `stale`)."""
     os.makedirs(os.path.join(dest, "state"))
     os.makedirs(os.path.join(dest, "g"))
     with open(os.path.join(dest, "g", "tau1.json"), "w") as f:
-        json.dump({"tau1": TAU1, "pressure": 1e-4}, f)
+        json.dump({"tau1": TAU1, "pressure": 1e-4, "D_c": 0.05}, f)
     for row in json.load(open(os.path.join(src, "summary.json")))["rows"]:
         run = row["run"]
         with h5py.File(os.path.join(src, "g", run, "uniform.h5"), "r") as f:
             cols = {k: f["macro/" + k][()] for k in data.MACRO_KEYS}
-        os.makedirs(os.path.join(dest, "g", run, "uniform_csv"))
+        for a in ("uniform", "log", "intervals"):
+            os.makedirs(os.path.join(dest, "g", run, f"{a}_csv"))
+            write_table(os.path.join(dest, "g", run, f"{a}_csv", "pairs.csv.gz"), {"t_b": [1.0]})
         write_table(os.path.join(dest, "g", run, "uniform_csv", "macro.csv.gz"), cols)
         duration = x_end * TAU1
-        stamp = {"command": f"creepkit-creep packings/{row['packing']}.h5 -o g/{run}/traj.h5 --sigma-ext "
-                            f"{row['sigma_ext']:g} --duration {duration:g} --D-c 0.05",
-                 "final_time": duration / 2 if run in unfinished else duration, "final_step": 10,
-                 "wall_seconds": 3.0, "peak_rss_mb": 50.0}
-        with open(os.path.join(dest, "state", f"g.{run}.creep.json"), "w") as f:
-            json.dump(stamp, f)
-        with open(os.path.join(dest, "state", f"g.{run}.analyze-uniform.json"), "w") as f:
-            json.dump({"wall_seconds": 1.0, "peak_rss_mb": 70.0}, f)
+        write_stamps(os.path.join(dest, "state"), "g", run,
+                     f"creepkit-creep packings/{row['packing']}.h5 -o g/{run}/traj.h5 --sigma-ext "
+                     f"{row['sigma_ext']:g} --duration {duration:g} --D-c 0.05",
+                     duration / 2 if run in short else duration, duration,
+                     stale=("intervals",) if run in stale else ())
 
 
 class CollectedTables(unittest.TestCase):
@@ -161,18 +174,53 @@ class CollectedTables(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             src, dest = os.path.join(d, "study"), os.path.join(d, "results")
             os.makedirs(src)
-            write_study(src, 1000.0, packings={1e-7: ["oct_s1"], 2e-7: ["oct_s1"]})
-            collect(src, dest, 1000.0, unfinished=("sigma2e-07_oct_s1",))
+            write_study(src, 1000.0, sigmas=(1e-7, 2e-7, 3e-7, 4e-7),
+                        packings={s: ["oct_s1"] for s in (1e-7, 2e-7, 3e-7, 4e-7)})
+            collect(src, dest, 1000.0, short=("sigma2e-07_oct_s1",), stale=("sigma3e-07_oct_s1",))
+            os.remove(os.path.join(dest, "state", "g.sigma4e-07_oct_s1.analyze-log.json"))
             rows = {r["run"]: r for r in data.study_summary(dest)["rows"]}
             r = rows["sigma1e-07_oct_s1"]
             self.assertEqual((r["kind"], r["status"], r["sigma_ext"], r["packing"]), ("main", "done", 1e-7, "oct_s1"))
-            self.assertEqual((r["pressure"], r["t_over_tau1"], r["D_c"]), (1e-4, 1000.0, 0.05))
-            self.assertEqual((r["wall_seconds"], r["peak_rss_mb"]), (4.0, 70.0))  # summed; the largest
+            self.assertEqual((r["pressure"], r["t_over_tau1"], r["D_c"], r["tau1"]), (1e-4, 1000.0, 0.05, TAU1))
+            self.assertEqual((r["wall_seconds"], r["peak_rss_mb"]), (6.0, 70.0))  # summed; the largest
             with h5py.File(os.path.join(src, "g", "sigma1e-07_oct_s1", "uniform.h5"), "r") as f:
                 self.assertEqual(r["gamma_final"], float(f["macro/gamma"][-1]))
-            self.assertEqual(rows["sigma2e-07_oct_s1"]["status"], "not run")  # half its duration
+            # short of its duration; an analysis older than the creep step; an analysis missing
+            for run in ("sigma2e-07_oct_s1", "sigma3e-07_oct_s1", "sigma4e-07_oct_s1"):
+                self.assertEqual(rows[run]["status"], "incomplete", run)
+                self.assertNotIn("gamma_final", rows[run])
             c = checks.Checks(dest, "g", None, None)
             self.assertEqual([x.name for x in c.group_runs("g")], ["sigma1e-07_oct_s1"])
+
+    def test_a_dc_sensitivity_run_is_timed_in_its_own_tau1_and_a_dt_check_is_measured(self):
+        with tempfile.TemporaryDirectory() as d:
+            dest = os.path.join(d, "results")
+            os.makedirs(os.path.join(dest, "state"))
+            os.makedirs(os.path.join(dest, "g.2"))  # a group name with a dot
+            with open(os.path.join(dest, "g.2", "tau1.json"), "w") as f:
+                json.dump({"tau1": TAU1, "pressure": 1e-4, "D_c": 0.05}, f)
+            t = np.array([0.0, 1.0, 2.0, 3.0]) * TAU1
+            runs = {"sigma1e-07_p": 1e-4 * np.array([0.0, 1.0, 2.0, 4.0]),
+                    "dtcheck_sigma1e-07_p": 1e-4 * np.array([0.0, 1.0, 2.1, 4.0]),
+                    "sens-dc0.1_sigma1e-07_p": 1e-4 * np.array([0.0, 1.0, 2.0, 4.0])}
+            for run, g in runs.items():
+                os.makedirs(os.path.join(dest, "g.2", run, "uniform_csv"))
+                write_table(os.path.join(dest, "g.2", run, "uniform_csv", "macro.csv.gz"),
+                            {"time": t, "gamma": g, "eps_v": g, "eps_xx": g, "eps_transverse": g})
+                for a in ("uniform", "log", "intervals"):
+                    os.makedirs(os.path.join(dest, "g.2", run, f"{a}_csv"), exist_ok=True)
+                    write_table(os.path.join(dest, "g.2", run, f"{a}_csv", "pairs.csv.gz"), {"t_b": [1.0]})
+                d_c = 0.005 if run.startswith("sens") else 0.05
+                write_stamps(os.path.join(dest, "state"), "g.2", run,
+                             f"creepkit-creep p.h5 -o t.h5 --sigma-ext 1e-07 --duration {3 * TAU1:g} --D-c {d_c:g}",
+                             3 * TAU1, 3 * TAU1)
+            rows = {r["run"]: r for r in data.study_summary(dest)["rows"]}
+            self.assertEqual({r["group"] for r in rows.values()}, {"g.2"})
+            self.assertEqual({r["status"] for r in rows.values()}, {"done"})
+            self.assertEqual(rows["sens-dc0.1_sigma1e-07_p"]["tau1"], 0.1 * TAU1)
+            self.assertEqual(rows["sens-dc0.1_sigma1e-07_p"]["t_over_tau1"], 30.0)
+            self.assertEqual(rows["sigma1e-07_p"]["tau1"], TAU1)
+            self.assertAlmostEqual(rows["dtcheck_sigma1e-07_p"]["dt_check_rel_diff"], 0.1 / 4.0, places=15)
 
     def test_run_names_give_kind_and_packing(self):
         for name, kind, packing in (("sigma4e-07_oct_n4096_p1e-4_s4098", "main", "oct_n4096_p1e-4_s4098"),
@@ -282,11 +330,16 @@ class CollectAPiece(unittest.TestCase):
                     f.write(",".join(cols) + "\n")
                     for i in range(len(cols["time"])):
                         f.write(",".join(f"{cols[k][i]:.17g}" for k in cols) + "\n")
-                stamp = {"command": f"creepkit-creep x.h5 -o t.h5 --sigma-ext {row['sigma_ext']:g} --duration "
-                                    f"{1000 * TAU1:g}", "final_time": 1000 * TAU1, "final_step": 1}
-                for step in ("creep", "creep.started"):
-                    with open(os.path.join(out, "state", f"g.{row['run']}.{step}.json"), "w") as f:
-                        json.dump(stamp, f)
+                write_stamps(os.path.join(out, "state"), "g", row["run"],
+                             f"creepkit-creep x.h5 -o t.h5 --sigma-ext {row['sigma_ext']:g} --duration {1000 * TAU1:g}",
+                             1000 * TAU1, 1000 * TAU1)
+                for a in ("uniform", "log", "intervals"):
+                    os.makedirs(os.path.join(run, f"{a}_csv"), exist_ok=True)
+                    with open(os.path.join(run, f"{a}_csv", "pairs.csv"), "w") as f:
+                        f.write("t_b\n1\n")
+            # a run still creeping: a started stamp only, and a trajectory being written
+            with open(os.path.join(out, "state", "g.running.creep.started.json"), "w") as f:
+                json.dump({}, f)
             write_contacts(os.path.join(out, "g", rows[0]["run"], "traj.h5"))
             # a run whose creep step is still running: its trajectory is not read
             os.makedirs(os.path.join(out, "g", "running"))
@@ -300,7 +353,8 @@ class CollectAPiece(unittest.TestCase):
             self.assertFalse(os.path.exists(os.path.join(dest, "summary.json")))
             self.assertFalse(os.path.exists(os.path.join(dest, "g", "fit.json")))
             self.assertEqual(sorted(os.listdir(os.path.join(dest, "state"))),
-                             sorted(f"g.{r['run']}.creep.json" for r in rows))
+                             sorted(f"g.{r['run']}.{step}.json" for r in rows
+                                    for step in ("creep", "analyze-uniform", "analyze-log", "analyze-intervals")))
             self.assertTrue(os.path.exists(os.path.join(dest, "g", rows[0]["run"], "contacts.json")))
             self.assertFalse(os.path.exists(os.path.join(dest, "g", "running")))
             a = checks.Checks(out, "g", None, None)
