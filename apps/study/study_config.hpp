@@ -10,6 +10,7 @@
 // what the file says (section, key, value) is quoted with core::excerpt (cut, non-printables escaped).
 // Header-only so the unit tests (tests/apps) can use it without a library of their own.
 #include "creepkit/core/excerpt.hpp"
+#include "creepkit/core/format.hpp"
 
 #include <boost/property_tree/ini_parser.hpp>
 #include <boost/property_tree/ptree.hpp>
@@ -358,6 +359,25 @@ inline void check_group_rules(Section& s, GroupConfig& g) {
   if (g.sensitivity.sigma_ext <= 0.0 && !g.sigma_ext.empty()) g.sensitivity.sigma_ext = g.sigma_ext.back();
 }
 
+/// The group fit measures S = a γ + b over t ≥ s_from_tau1 τ_1 (creepkit-fit --s-from-tau1, 2 by default) in the
+/// group's τ_1: the main runs must hold two uniform frames there, or the fit step fails after every run is done.
+inline void check_s_window(Section& s, const GroupConfig& g) {
+  if (g.stage != GroupStage::kCreep) return;
+  double s_from = 2.0;
+  for (std::size_t k = 0; k < g.fit_args.size(); ++k) {
+    if (g.fit_args[k] == "--tau1") return;  // the fit's own τ_1: the window is not known here
+    if (g.fit_args[k] == "--s-from-tau1" && k + 1 < g.fit_args.size()) s_from = std::strtod(g.fit_args[k + 1].c_str(), nullptr);
+  }
+  const double last = g.uniform_until > 0.0 ? std::min(g.uniform_until, g.duration) : g.duration;
+  if (last < (s_from + g.uniform_every) * (1.0 - 1e-9))
+    s.fail(g.uniform_until > 0.0 && g.uniform_until < g.duration ? "uniform_until" : "duration",
+           core::format_shortest(last),
+           "the S(gamma) fit needs two uniform frames at t >= " + core::format_shortest(s_from) +
+               " tau_1 (creepkit-fit --s-from-tau1): the uniform frames must reach " +
+               core::format_shortest(s_from + g.uniform_every) +
+               " tau_1 (or set fit_args = --s-from-tau1 X with a smaller X)");
+}
+
 /// One [NAME] section: a group of runs.
 inline GroupConfig parse_group(Section& s, const std::string& name, const std::filesystem::path& base,
                                const std::filesystem::path& file) {
@@ -383,6 +403,7 @@ inline GroupConfig parse_group(Section& s, const std::string& name, const std::f
                     "sensitivity", "sensitivity_duration", "sensitivity_sigma_ext", "jam_args", "creep_args",
                     "analyze_log_args", "analyze_uniform_args", "analyze_intervals_args", "fit_args"});
   check_group_rules(s, g);
+  check_s_window(s, g);
   return g;
 }
 

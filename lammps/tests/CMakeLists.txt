@@ -160,7 +160,7 @@ set_tests_properties(LammpsExamples.CreepDeckContinuesFromItsRestartFile PROPERT
 # through the LAMMPS backend on 2 MPI ranks (relaunched under mpiexec from the study's process pool).
 set(_study_ini ${_work}/study_lammps.ini)
 file(WRITE ${_study_ini} "[g]\npressure = 1e-3\npackings = ${PROJECT_SOURCE_DIR}/tests/data/packings/oct_n64_p1e-3_s3.h5\n"
-                         "sigma_ext = 4e-5\ntau1 = 100\nduration = 2\nbackend = lammps\nranks = 2\n")
+                         "sigma_ext = 4e-5\ntau1 = 100\nduration = 2.2\nbackend = lammps\nranks = 2\n")
 add_test(NAME LammpsStudy.GroupWithTheLammpsBackendRunsToItsFit
          COMMAND ${CMAKE_COMMAND} -DOUT=${_work}/study_lammps_out "-DEXPECT=done   g fit" -P
                  ${CMAKE_CURRENT_SOURCE_DIR}/run_creep.cmake -- $<TARGET_FILE:creepkit-study> ${_study_ini}

@@ -184,6 +184,22 @@ TEST(StudyTimes, UniformUntilStopsUniformFramesOnlyInsideLongerRuns) {
   EXPECT_THAT(error_of(bad), HasSubstr("uniform_until = -1: must be in [0,"));
 }
 
+TEST(StudyConfig, RunsTooShortForTheSWindowOfTheGroupFitAreRefusedBeforeAnyRun) {
+  const fs::path d = creepkit::test::fresh_dir("study", "s_window");
+  // S over t >= 2 tau_1 needs uniform frames at 2 and 2.1 tau_1 (uniform_every = 0.1)
+  const fs::path a = write_file(d / "a.ini", group_text("duration = 2\n"));
+  EXPECT_THAT(error_of(a), HasSubstr(a.string() + ": [g1] duration = 2: the S(gamma) fit needs two uniform frames at "
+                                     "t >= 2 tau_1 (creepkit-fit --s-from-tau1): the uniform frames must reach 2.1 tau_1"));
+  const fs::path b = write_file(d / "b.ini", group_text("duration = 10\nuniform_until = 2.05\n"));
+  EXPECT_THAT(error_of(b), HasSubstr("[g1] uniform_until = 2.05: the S(gamma) fit"));
+  EXPECT_EQ(error_of(write_file(d / "c.ini", group_text("duration = 2.1\n"))), "(no error)");
+  EXPECT_EQ(error_of(write_file(d / "e.ini", group_text("duration = 2\nfit_args = --s-from-tau1 1\n"))), "(no error)");
+  EXPECT_THAT(error_of(write_file(d / "f.ini", group_text("duration = 1.5\nfit_args = --s-from-tau1 1.5\n"))),
+              HasSubstr("must reach 1.6 tau_1"));
+  // a pilot-only group runs no group fit
+  EXPECT_EQ(error_of(write_file(d / "g.ini", group_text("stage = pilot\nduration = 1\n"))), "(no error)");
+}
+
 TEST(StudyTimes, DcIsLoweredInProportionOnlyWhenTauOneExceedsTheStepBudget) {
   // τ_1 = 1e5 t_0 at Δt = 0.5: 2e5 steps > 2e4 → D_c × 0.1 and τ_1 × 0.1.
   const study::Tau1Decision a = study::decide_tau1(1.0e5, 1.0, 0.5, 2.0e4);

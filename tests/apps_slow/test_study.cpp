@@ -352,7 +352,7 @@ TEST(StudyApp, DryRunStartsWithTheFirstPackingCompleteThenTheOthersSmallestSigma
   fs::create_directories(dir);
   const std::string second = std::string(CREEPKIT_TEST_DATA_DIR) + "/packings/oct_n64_p1e-4_s4.h5";
   std::ofstream(dir / "order.ini") << "[g]\npressure = 1e-3\npackings = " << creepkit::test::kSmallPacking << ", " << second
-                                   << "\nsigma_ext = 4e-5, 1e-5\ncontrol = yes\ntau1 = 100\nduration = 2\n"
+                                   << "\nsigma_ext = 4e-5, 1e-5\ncontrol = yes\ntau1 = 100\nduration = 2.2\n"
                                       "dt_check = yes\nsensitivity = dc:0.5\n";
   const Invocation r = run_study(dir / "order.ini", dir / "out", "--dry-run");
   ASSERT_EQ(r.code, 0) << r.output;
