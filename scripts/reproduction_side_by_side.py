@@ -19,8 +19,10 @@ def g(x, digits=3):
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return "—"
     if 10 ** digits <= abs(x) < 1e6:
-        return f"{x:.0f}"  # 100, 1100: no exponent for a time in tau_1
-    return f"{x:.{digits}g}"
+        out = f"{x:.0f}"  # 100, 1100: no exponent for a time in tau_1
+    else:
+        out = f"{x:.{digits}g}"
+    return "−" + out[1:] if out.startswith("-") else out  # a minus sign, not a hyphen
 
 
 def span(values, digits=3):
@@ -28,7 +30,9 @@ def span(values, digits=3):
     if not v:
         return "—"
     lo, hi = g(min(v), digits), g(max(v), digits)
-    return lo if lo == hi else f"{lo}–{hi}"
+    if lo == hi:
+        return lo
+    return f"{lo} to {hi}" if min(v) < 0 else f"{lo}–{hi}"  # "−2 to −1" where a dash would read as a minus
 
 
 def r1(n):
