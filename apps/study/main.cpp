@@ -7,7 +7,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <iostream>
+#include <optional>
+#include <set>
+#include <string>
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -26,7 +30,9 @@ int main(int argc, char** argv) {
         ("jobs,j", po::value<int>(&jobs)->default_value(0), "child processes at a time (0 = [study] jobs, else 1)")  //
         ("dry-run,n", po::bool_switch(&dry), "print every step with its command and whether it would run, skip or resume, and the cost")  //
         ("summary-only", po::bool_switch(&summary_only), "start nothing: write OUTDIR/summary.csv and summary.json from the outputs that exist (unfinished runs with the t/tau_1 they reached)")  //
-        ("only", po::value<std::vector<std::string>>(&only)->composing(), "run only this group (repeatable)")  //
+        ("only", po::value<std::vector<std::string>>(&only)->composing(),
+         "run only this group, or with GROUP/RUN only this run of it, with its packing's jam and the group's tau_1 "
+         "but no group fit (repeatable; run names as --dry-run prints them)")  //
         ("bin-dir", po::value<std::string>(&bin_dir), "where creepkit-jam/-creep/-analyze/-fit are (default: beside this program)");
     creepkit::app::add_common_options(desc, common);
     po::options_description hidden;
@@ -35,7 +41,7 @@ int main(int argc, char** argv) {
     pos.add("study-file", 1);
     po::variables_map vm;
     const std::string usage =
-        app + " STUDY.ini [-o OUTDIR] [--jobs J] [--threads T] [--dry-run | --summary-only] [--only GROUP]\n\n"
+        app + " STUDY.ini [-o OUTDIR] [--jobs J] [--threads T] [--dry-run | --summary-only] [--only GROUP[/RUN]]\n\n"
               "Runs a study described in one INI file (docs/study.md): per group jam (seeds) or the given packings,\n"
               "a pilot creep run at the smallest sigma_ext whose creep-law fit gives tau_1 (OUTDIR/GROUP/tau1.json;\n"
               "D_c lowered if tau_1 > max_steps_per_tau1 dt), every creep run with its times converted from tau_1 to\n"
@@ -57,8 +63,17 @@ int main(int argc, char** argv) {
     o.summary_only = summary_only;
     if (dry && summary_only) throw po::error("--dry-run and --summary-only exclude each other");
     o.quiet = common.quiet;
+    std::set<std::string> whole;
     for (const std::string& s : only)
-      for (const std::string& name : creepkit::study::detail::split(s, ',')) o.only.push_back(name);
+      for (const std::string& name : creepkit::study::detail::split(s, ',')) {
+        const std::size_t slash = name.find('/');
+        const std::string group = name.substr(0, slash);
+        if (std::find(o.only.begin(), o.only.end(), group) == o.only.end()) o.only.push_back(group);
+        if (slash == std::string::npos) whole.insert(group);
+        else if (slash + 1 == name.size()) throw po::error("--only " + name + ": no run name after the '/'");
+        else o.only_runs[group].insert(name.substr(slash + 1));
+      }
+    for (const std::string& g : whole) o.only_runs.erase(g);  // a group named whole runs whole
     if (!dry && !summary_only) {
       std::vector<std::string> apps = {"creepkit-jam", "creepkit-creep", "creepkit-analyze"};
       bool needs_fit = false;
@@ -70,8 +85,15 @@ int main(int argc, char** argv) {
         if (::access((o.bin_dir / a).c_str(), X_OK) != 0)
           throw std::runtime_error((o.bin_dir / a).string() + ": not found or not executable (build it, or give --bin-dir)");
     }
-    creepkit::study::Study study(std::move(cfg), o);
-    study.run(std::cout);
+    std::optional<creepkit::study::Study> study;
+    try {
+      study.emplace(std::move(cfg), o);
+    } catch (const std::invalid_argument& e) {
+      // an --only that names no group or run of the file is a usage error (exit 2); the file's own errors are not
+      if (std::string(e.what()).rfind("--only ", 0) == 0) throw po::error(e.what());
+      throw;
+    }
+    study->run(std::cout);
     return 0;
   });
 }

@@ -75,6 +75,9 @@ Study::Study(StudyConfig cfg, StudyOptions opt) : cfg_(std::move(cfg)), opt_(std
     for (const auto& g : cfg_.groups) found = found || g.name == name;
     if (!found) throw std::invalid_argument("--only " + name + ": no such group in " + cfg_.file.string());
   }
+  for (const auto& entry : opt_.only_runs)
+    if (std::find(opt_.only.begin(), opt_.only.end(), entry.first) == opt_.only.end())
+      throw std::logic_error("StudyOptions: only_runs names group " + entry.first + ", which only does not list");
   plan();
 }
 
@@ -95,10 +98,30 @@ void Study::plan() {
   for (const auto& gc : cfg_.groups) {
     if (!opt_.only.empty() && std::find(opt_.only.begin(), opt_.only.end(), gc.name) == opt_.only.end()) continue;
     groups_.push_back(plan_group(gc));
+    select_runs(groups_.back());
   }
   for (std::size_t g = 0; g < groups_.size(); ++g) add_group_steps(g);
   commands_.assign(steps_.size(), std::nullopt);
 }
+
+// --only GROUP/RUN: every run of the group not named is left out; a name the group does not have is an error.
+void Study::select_runs(GroupPlan& g) const {
+  const auto it = opt_.only_runs.find(g.cfg.name);
+  if (it == opt_.only_runs.end()) return;
+  for (const std::string& name : it->second) {
+    bool found = false;
+    for (const RunPlan& r : g.runs) found = found || r.name == name;
+    if (!found) {
+      std::string names;
+      for (const RunPlan& r : g.runs) names += (names.empty() ? "" : ", ") + r.name;
+      throw std::invalid_argument("--only " + g.cfg.name + "/" + name + ": no such run in group " + g.cfg.name + " of " +
+                                  cfg_.file.string() + " (its runs: " + names + ")");
+    }
+  }
+  for (RunPlan& r : g.runs) r.selected = it->second.count(r.name) > 0;
+}
+
+bool Study::partial(const GroupPlan& g) const { return opt_.only_runs.count(g.cfg.name) > 0; }
 
 GroupPlan Study::plan_group(const GroupConfig& gc) const {
   GroupPlan g;
@@ -180,6 +203,7 @@ void Study::add_group_steps(std::size_t group) {
   if (groups_[group].cfg.stage != GroupStage::kCreep) return;
   std::vector<std::size_t> main_uniform, sens_uniform;
   for (std::size_t r = 0; r < groups_[group].runs.size(); ++r) {
+    if (!groups_[group].runs[r].selected) continue;
     std::vector<std::size_t> deps = packing_deps(groups_[group], groups_[group].runs[r].packing);
     deps.push_back(tau1_step);
     const std::size_t u = add_run_steps(group, r, deps);
@@ -187,6 +211,7 @@ void Study::add_group_steps(std::size_t group) {
     if (kind == RunKind::kMain) main_uniform.push_back(u);
     if (kind == RunKind::kSensitivity) sens_uniform.push_back(u);
   }
+  if (partial(groups_[group])) return;  // a fit over some of the group's runs is not the group fit
   add_fit_step(group, RunKind::kMain, main_uniform);
   if (!sens_uniform.empty()) add_fit_step(group, RunKind::kSensitivity, sens_uniform);
 }
@@ -200,7 +225,9 @@ std::vector<std::size_t> Study::packing_deps(const GroupPlan& g, std::size_t pac
 void Study::add_jam_steps(std::size_t group) {
   GroupPlan& g = groups_[group];
   for (std::size_t p = 0; p < g.packings.size(); ++p) {
-    if (!g.packing_seeds[p]) {
+    bool used = !partial(g);  // a group run in part jams the packings of its selected runs only
+    for (const RunPlan& r : g.runs) used = used || (r.selected && r.packing == p);
+    if (!g.packing_seeds[p] || !used) {
       g.jam_steps.push_back(kNoStep);
       continue;
     }

@@ -12,7 +12,9 @@
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
+#include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,9 @@ struct StudyOptions {
   bool summary_only = false;  ///< start nothing: write the summary of the outputs that exist
   bool quiet = false;
   std::vector<std::string> only;  ///< group names; empty = all
+  /// --only GROUP/RUN: the groups run in part, with their selected runs (a group in `only` but not here runs
+  /// whole). Such a group runs the selected runs, the jams of their packings and its τ_1 step, not its fits.
+  std::map<std::string, std::set<std::string>> only_runs;
 };
 
 /// What a creep run is for.
@@ -61,6 +66,7 @@ struct RunPlan {
   std::string mode;           ///< creepkit-creep --mode
   std::filesystem::path dir, traj, log_analysis, uniform_analysis, intervals_analysis;
   bool analyze_log = true, analyze_intervals = true;
+  bool selected = true;            ///< false: left out by --only GROUP/RUN (no steps, no summary row)
   std::vector<std::size_t> steps;  ///< the scheduler's steps of this run
 };
 
@@ -113,6 +119,8 @@ class Study {
   static constexpr std::size_t kPilot = static_cast<std::size_t>(-1);
   void plan();
   GroupPlan plan_group(const GroupConfig& gc) const;
+  void select_runs(GroupPlan& g) const;
+  bool partial(const GroupPlan& g) const;
   void plan_runs(GroupPlan& g) const;
   void add_group_steps(std::size_t group);
   void add_jam_steps(std::size_t group);

@@ -223,7 +223,8 @@ void Study::write_summary(std::ostream& progress) const {
                               pilot_fit = try_json(g.pilot_fit);
     std::vector<const RunPlan*> runs;
     if (!gc.tau1) runs.push_back(&g.pilot);
-    for (const RunPlan& r : g.runs) runs.push_back(&r);
+    for (const RunPlan& r : g.runs)
+      if (r.selected) runs.push_back(&r);  // --only GROUP/RUN: the runs of this invocation
     for (const RunPlan* r : runs) {
       json row = {{"group", gc.name}, {"kind", to_string(r->kind)}, {"run", r->name}, {"pressure", gc.pressure},
                   {"sigma_ext", r->sigma_ext}};

@@ -346,6 +346,41 @@ TEST_F(StudyEndToEnd, ReproductionChecksJudgeEveryResultWithItsNumbers) {
   EXPECT_EQ(j.at("status").size(), 4u);
 }
 
+TEST(StudyApp, OnlyGroupSlashRunPlansThatRunItsPackingsJamAndTheGroupTauOneButNoGroupFit) {
+  const fs::path dir = fs::temp_directory_path() / ("creepkit-test-study-only-run-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "only.ini") << "[g]\nn = 64\npressure = 1e-3\npackings = " << creepkit::test::kSmallPacking
+                                  << "\nseeds = 7, 8\nsigma_ext = 4e-5, 1e-5\ncontrol = yes\ntau1 = 100\nduration = 2.2\n"
+                                     "[h]\npressure = 1e-3\npackings = " << creepkit::test::kSmallPacking
+                                  << "\nsigma_ext = 1e-5\ntau1 = 100\nduration = 2.2\n";
+  const Invocation r = run_study(dir / "only.ini", dir / "out", "--dry-run --only g/sigma4e-05_seed8,g/control_oct_n64_p1e-3_s3");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_THAT(lines_starting(r.output, "[run] "),
+              ::testing::ElementsAre("g/seed8 jam", "g/control_oct_n64_p1e-3_s3 creep  (428.7 steps)",
+                                     "g/control_oct_n64_p1e-3_s3 analyze uniform", "g/control_oct_n64_p1e-3_s3 analyze log",
+                                     "g/sigma4e-05_seed8 creep  (428.7 steps)", "g/sigma4e-05_seed8 analyze uniform",
+                                     "g/sigma4e-05_seed8 analyze log"))
+      << r.output;  // no jam of seed 7, no other run, no group fit, nothing of group h
+  // a group named whole as well runs whole, fit included
+  const Invocation w = run_study(dir / "only.ini", dir / "out", "--dry-run --only g/sigma4e-05_seed8 --only g");
+  ASSERT_EQ(w.code, 0) << w.output;
+  EXPECT_EQ(lines_starting(w.output, "[run] g fit").size(), 1u) << w.output;
+  // run for real: the selected run is done and the summary lists it alone; no group fit is written
+  const Invocation h = run_study(dir / "only.ini", dir / "out", "--only h/sigma1e-05_oct_n64_p1e-3_s3");
+  ASSERT_EQ(h.code, 0) << h.output;
+  const nlohmann::json sum = nlohmann::json::parse(std::ifstream(dir / "out" / "summary.json"));
+  std::vector<std::string> rows;
+  for (const auto& row : sum.at("rows")) rows.push_back(row.at("run").get<std::string>() + " " + row.at("status").get<std::string>());
+  EXPECT_THAT(rows, ::testing::ElementsAre("sigma1e-05_oct_n64_p1e-3_s3 done")) << sum.dump(1);
+  EXPECT_FALSE(fs::exists(dir / "out" / "h" / "fit.json"));
+  const Invocation bad = run_study(dir / "only.ini", dir / "out", "--dry-run --only g/sigma9e-05_seed8");
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_THAT(bad.output, ::testing::HasSubstr("--only g/sigma9e-05_seed8: no such run in group g of"));
+  EXPECT_THAT(bad.output, ::testing::HasSubstr("(its runs: sigma1e-05_oct_n64_p1e-3_s3, "));
+  fs::remove_all(dir);
+}
+
 TEST(StudyApp, DryRunStartsWithTheFirstPackingCompleteThenTheOthersSmallestSigmaFirst) {
   const fs::path dir = fs::temp_directory_path() / ("creepkit-test-study-order-" + std::to_string(::getpid()));
   fs::remove_all(dir);
