@@ -22,17 +22,19 @@ over the runs finished at the time, in batches); entries are keyed by run name, 
 batches must have the same entry in both. With --tau1 given, a run's entry does not depend on the other runs
 of its batch.
 """
-import csv
 import glob
-import gzip
 import json
 import math
 import os
 import shlex
+import sys
 
 os.environ.setdefault("HDF5_USE_FILE_LOCKING", "FALSE")
 import h5py  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "plots"))
+from analysis_tables import read_csv  # noqa: E402  (the one reader of creepkit-analyze's CSV tables)
 
 MACRO_KEYS = ("time", "gamma", "eps_v", "eps_xx", "eps_transverse")
 CONTACT_TIMES = (1, 20, 100)  # [tau_1]: where the contact changes against t = 0 are counted
@@ -44,16 +46,11 @@ def load_json(path):
 
 
 def read_table(path):
-    """A CSV table (plain or gzipped; `path` without .gz, the .gz is tried second) as {column: np.array}."""
-    for p, opener in ((path, open), (path + ".gz", gzip.open)):
-        if os.path.exists(p):
-            with opener(p, "rt", newline="") as f:
-                r = csv.reader(f)
-                head = next(r)
-                rows = [[float(x) for x in row] for row in r if row]
-            a = np.array(rows, dtype=float).reshape(len(rows), len(head))
-            return {h: a[:, k] for k, h in enumerate(head)}
-    raise OSError(f"{path}: no such file (nor {path}.gz)")
+    """A CSV table (plain, or `path`.gz) as {column: np.array}; OSError when neither exists."""
+    t = read_csv(path)
+    if t is None:
+        raise OSError(f"{path}: no such file (nor {path}.gz)")
+    return t
 
 
 class Run:
@@ -305,7 +302,6 @@ def main(argv=None):
     """reproduction_data.py contacts RUN_DIR TAU1: the contact changes of RUN_DIR/traj.h5 as contacts.json on
     stdout (what scripts/collect_results.sh keeps of the trajectory)."""
     import argparse
-    import sys
     p = argparse.ArgumentParser(description=main.__doc__)
     p.add_argument("what", choices=["contacts"])
     p.add_argument("run_dir")
