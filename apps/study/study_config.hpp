@@ -132,6 +132,18 @@ inline std::vector<std::string> split_words(const std::string& text) {
   return out;
 }
 
+/// The value of the long option `name` ("--tau1") in an argument list, given as "--name X" or "--name=X" (the
+/// two forms the apps' Boost.Program_options parsers accept for a full name); "" when it ends the list without
+/// a value; nullopt when absent.
+inline std::optional<std::string> option_value(const std::vector<std::string>& args, const std::string& name) {
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    if (args[k] == name) return k + 1 < args.size() ? args[k + 1] : std::string();
+    if (args[k].size() > name.size() && args[k].compare(0, name.size(), name) == 0 && args[k][name.size()] == '=')
+      return args[k].substr(name.size() + 1);
+  }
+  return std::nullopt;
+}
+
 /// One section's keys, each read at most once; unknown keys are errors (typos must not pass silently).
 class Section {
  public:
@@ -359,15 +371,28 @@ inline void check_group_rules(Section& s, GroupConfig& g) {
   if (g.sensitivity.sigma_ext <= 0.0 && !g.sigma_ext.empty()) g.sensitivity.sigma_ext = g.sigma_ext.back();
 }
 
+/// A number that fit_args give the group fit (option `name`, "--name X" or "--name=X"), checked when the file is
+/// read rather than when creepkit-fit runs after every run is done: finite and >= 0 (> 0 when `positive`).
+inline std::optional<double> fit_arg_number(Section& s, const GroupConfig& g, const std::string& name, bool positive) {
+  const std::optional<std::string> v = option_value(g.fit_args, name);
+  if (!v) return std::nullopt;
+  char* end = nullptr;
+  const double x = std::strtod(v->c_str(), &end);
+  if (v->empty() || *end != '\0' || !std::isfinite(x) || x < 0.0 || (positive && x == 0.0)) {
+    std::string text;
+    for (const std::string& w : g.fit_args) text += (text.empty() ? "" : " ") + w;
+    s.fail("fit_args", text, name + " needs a finite number " + (positive ? "> 0 [t_0]" : ">= 0 [tau_1]"));
+  }
+  return x;
+}
+
 /// The group fit measures S = a γ + b over t ≥ s_from_tau1 τ_1 (creepkit-fit --s-from-tau1, 2 by default) in the
 /// group's τ_1: the main runs must hold two uniform frames there, or the fit step fails after every run is done.
 inline void check_s_window(Section& s, const GroupConfig& g) {
   if (g.stage != GroupStage::kCreep) return;
-  double s_from = 2.0;
-  for (std::size_t k = 0; k < g.fit_args.size(); ++k) {
-    if (g.fit_args[k] == "--tau1") return;  // the fit's own τ_1: the window is not known here
-    if (g.fit_args[k] == "--s-from-tau1" && k + 1 < g.fit_args.size()) s_from = std::strtod(g.fit_args[k + 1].c_str(), nullptr);
-  }
+  const std::optional<double> s_window = fit_arg_number(s, g, "--s-from-tau1", false);
+  if (fit_arg_number(s, g, "--tau1", true)) return;  // the fit's own τ_1: the window is not known here
+  const double s_from = s_window.value_or(2.0);
   const double last = g.uniform_until > 0.0 ? std::min(g.uniform_until, g.duration) : g.duration;
   if (last < (s_from + g.uniform_every) * (1.0 - 1e-9))
     s.fail(g.uniform_until > 0.0 && g.uniform_until < g.duration ? "uniform_until" : "duration",

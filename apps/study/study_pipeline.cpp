@@ -354,7 +354,7 @@ std::optional<Command> Study::fit_command(const GroupPlan& g, RunKind kind) cons
     }
   // A run whose creep-law fit does not converge is flagged in the summary (fit_converged = 0), not fatal.
   c.argv.insert(c.argv.end(), {"-o", fit_json.string(), "--csv", csv.string(), "--allow-unconverged"});
-  const bool own_tau1 = std::find(g.cfg.fit_args.begin(), g.cfg.fit_args.end(), "--tau1") != g.cfg.fit_args.end();
+  const bool own_tau1 = detail::option_value(g.cfg.fit_args, "--tau1").has_value();
   if (kind == RunKind::kMain && !own_tau1) {
     if (!g.tau1) return std::nullopt;
     c.argv.insert(c.argv.end(), {"--tau1", core::format_shortest((*g.tau1)["tau1"].get<double>())});

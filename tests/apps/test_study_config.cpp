@@ -196,8 +196,33 @@ TEST(StudyConfig, RunsTooShortForTheSWindowOfTheGroupFitAreRefusedBeforeAnyRun) 
   EXPECT_EQ(error_of(write_file(d / "e.ini", group_text("duration = 2\nfit_args = --s-from-tau1 1\n"))), "(no error)");
   EXPECT_THAT(error_of(write_file(d / "f.ini", group_text("duration = 1.5\nfit_args = --s-from-tau1 1.5\n"))),
               HasSubstr("must reach 1.6 tau_1"));
+  // the fit's options in the form --name=value count the same
+  EXPECT_EQ(error_of(write_file(d / "h.ini", group_text("duration = 2\nfit_args = --s-from-tau1=1\n"))), "(no error)");
+  EXPECT_THAT(error_of(write_file(d / "i.ini", group_text("duration = 1.5\nfit_args = -q --s-from-tau1=1.5\n"))),
+              HasSubstr("must reach 1.6 tau_1"));
+  EXPECT_EQ(error_of(write_file(d / "j.ini", group_text("duration = 1\nfit_args = --tau1=500\n"))), "(no error)");
+  // a window that is not a number is refused when the file is read, not after the runs
+  for (const char* bad : {"--s-from-tau1 x", "--s-from-tau1=", "--s-from-tau1", "--s-from-tau1 -1", "--s-from-tau1=nan"})
+    EXPECT_THAT(error_of(write_file(d / "k.ini", group_text("duration = 10\nfit_args = " + std::string(bad) + "\n"))),
+                HasSubstr("[g1] fit_args = "))
+        << bad;
+  for (const char* bad : {"--tau1 0", "--tau1=-5", "--tau1 inf", "--tau1"})
+    EXPECT_THAT(error_of(write_file(d / "l.ini", group_text("duration = 10\nfit_args = " + std::string(bad) + "\n"))),
+                HasSubstr("--tau1 needs a finite number > 0 [t_0]"))
+        << bad;
+  EXPECT_THAT(error_of(write_file(d / "k.ini", group_text("duration = 10\nfit_args = --s-from-tau1 x\n"))),
+              HasSubstr("[g1] fit_args = --s-from-tau1 x: --s-from-tau1 needs a finite number >= 0 [tau_1]"));
   // a pilot-only group runs no group fit
   EXPECT_EQ(error_of(write_file(d / "g.ini", group_text("stage = pilot\nduration = 1\n"))), "(no error)");
+}
+
+TEST(StudyConfig, OptionValueReadsALongOptionInBothFormsOfTheAppsParsers) {
+  const std::vector<std::string> a{"-q", "--tau1=900", "--s-from-tau1", "3", "--tau1x", "1"};
+  EXPECT_EQ(study::detail::option_value(a, "--tau1"), "900");
+  EXPECT_EQ(study::detail::option_value(a, "--s-from-tau1"), "3");
+  EXPECT_EQ(study::detail::option_value({"--tau1x", "1", "--tau10=2"}, "--tau1"), std::nullopt);
+  EXPECT_EQ(study::detail::option_value({"-q", "--tau1"}, "--tau1"), "");
+  EXPECT_EQ(study::detail::option_value({}, "--tau1"), std::nullopt);
 }
 
 TEST(StudyTimes, DcIsLoweredInProportionOnlyWhenTauOneExceedsTheStepBudget) {

@@ -402,3 +402,20 @@ TEST(StudyApp, DryRunStartsWithTheFirstPackingCompleteThenTheOthersSmallestSigma
       << r.output;
   fs::remove_all(dir);
 }
+
+TEST(StudyApp, FitArgsInTheFormNameEqualsValueReplaceTheGroupTauOneInsteadOfRepeatingIt) {
+  const fs::path dir = fs::temp_directory_path() / ("creepkit-test-study-fit-args-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // duration 1.5 tau_1 is too short for the default S window (2 tau_1), not for --s-from-tau1=1
+  std::ofstream(dir / "fit.ini") << "[g]\npressure = 1e-3\npackings = " << creepkit::test::kSmallPacking
+                                 << "\nsigma_ext = 1e-5\ntau1 = 100\nduration = 1.5\nfit_args = --tau1=500 --s-from-tau1=1\n";
+  const Invocation r = run_study(dir / "fit.ini", dir / "out", "--dry-run");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::size_t fit = r.output.find("creepkit-fit ");
+  ASSERT_NE(fit, std::string::npos) << r.output;
+  const std::string line = r.output.substr(fit, r.output.find('\n', fit) - fit);
+  EXPECT_THAT(line, ::testing::EndsWith("--allow-unconverged --tau1=500 --s-from-tau1=1")) << line;
+  EXPECT_EQ(line.find("--tau1 "), std::string::npos) << line;  // the group's tau_1 is not added beside it
+  fs::remove_all(dir);
+}
