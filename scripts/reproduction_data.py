@@ -14,8 +14,9 @@ The CSV tables hold every double exactly (the shortest decimal that reads back a
 from them equals the HDF5 value bit for bit. Two things are not in the tables. The contact network is in traj.h5 only: the collector
 keeps the contact changes the checks report in RUN/contacts.json (`reproduction_data.py contacts RUN_DIR
 TAU1`), and a run without one reports them as unavailable. The half cell width w_min/2 of the correlation
-(an attribute of intervals.h5) is not kept, so xi / (w_min/2) is NaN. For each run the HDF5 file is used
-where it exists.
+(an attribute of intervals.h5) is the smallest of pairs.csv's w_min_half column; tables written before
+creepkit-analyze wrote that column lack it, and xi / (w_min/2) is NaN there. For each run the HDF5 file is
+used where it exists.
 
 Fits: GROUP/fit.json (the study's group fit) where it exists, else every GROUP/fit_partial*.json (creepkit-fit
 over the runs finished at the time, in batches); entries are keyed by run name, and a run fitted in two
@@ -108,7 +109,7 @@ class Run:
                 "alpha": pairs["alpha_eps_xx"], "xi": pairs["xi"], "xi_flag": pairs["xi_flag"].astype(int),
                 "r": corr["r"], "C": np.array([corr[f"C_pair{k}"] for k in range(n)]),
                 "pair_count": np.array([counts[f"pair_count_pair{k}"] for k in range(n)]) if counts else None,
-                "w_min_half": float("nan")}
+                "w_min_half": float(np.min(pairs["w_min_half"])) if "w_min_half" in pairs else float("nan")}
 
     def rates(self):
         p = self._h5("log.h5")

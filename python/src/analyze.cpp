@@ -177,6 +177,7 @@ py::dict pairs_group(const TrajectoryAnalysisResult& res) {
   d["t_b"] = CREEPKIT_COLUMN(double, t_b);
   d["t_mid"] = CREEPKIT_COLUMN(double, t_mid);
   d["n_neighbor_pairs"] = CREEPKIT_COLUMN(std::int64_t, n_neighbor_pairs);
+  d["w_min_half"] = CREEPKIT_COLUMN(double, r_limit);
   return d;
 }
 

@@ -5,7 +5,8 @@ and correlation.csv (docs/analysis-output.md); scripts/collect_results.sh keeps 
 every per-pair and macroscopic number of the HDF5 file exactly (the shortest decimal that reads back as the
 same double), so a figure drawn from them is the figure of the HDF5 file. TableAnalysis answers the same dataset names as the HDF5 Analysis of
 creepkit_plot.py. Not in the tables: the per-grain datasets (/grains/*: Fig. 2a needs the HDF5 file), the
-frame kinds (/macro/kind), the attributes (w_min/2 of the correlation) and the analysis options.
+frame kinds (/macro/kind), the attributes and the analysis options; of the attributes, /correlation's w_min_half is
+the smallest of pairs.csv's w_min_half column, where creepkit-analyze wrote one.
 
 sigma_ext and P come from the run's creep stamp and group's tau1.json where the directory sits in a
 collected results directory (RESULTS/GROUP/RUN/DIR, stamps in RESULTS/state/GROUP.RUN.creep.json);
@@ -150,6 +151,9 @@ class TableAnalysis:
         return self._cache[name]
 
     def attr(self, group, key, default=None):
+        if (group, key) == ("correlation", "w_min_half") and self._t["correlation"] is not None \
+                and "w_min_half" in self._t["pairs"]:
+            return float(np.min(self._column("pairs", "w_min_half")))
         return default
 
     def sigma_ext(self):

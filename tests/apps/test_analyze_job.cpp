@@ -148,10 +148,20 @@ TEST(AnalyzeJob, RecoversHomogeneousAffineMapsExactly) {
   const auto S = io::read_double_dataset(o.output, "/stats/S");
   ASSERT_EQ(S.size(), 3);
   for (double v : S.data) EXPECT_LT(std::abs(v), 1e-20);
-  // The CSV tables load with one header row.
+  // w_min/2 of each pair's cell at t_a (frame p, h = F_p h_0): half the smallest Ω / |a_l × a_m|.
+  const auto half = io::read_double_dataset(o.output, "/pairs/w_min_half");
+  ASSERT_EQ(half.size(), 3);
+  for (int p = 0; p < 3; ++p) {
+    const Matrix3d h = x.F[p] * x.cell0.h();
+    double w = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) w = std::min(w, h.determinant() / h.col((k + 1) % 3).cross(h.col((k + 2) % 3)).norm());
+    EXPECT_NEAR(half.data[p], 0.5 * w, 1e-12) << "pair " << p;
+  }
+  // The CSV tables load with one header row, and end with the w_min/2 column.
   const std::string pairs_csv = slurp(*o.csv_dir / "pairs.csv");
   EXPECT_EQ(std::count(pairs_csv.begin(), pairs_csv.end(), '\n'), 4);
   EXPECT_EQ(pairs_csv.rfind("frame_a,frame_b,t_a,t_b", 0), 0u);
+  EXPECT_NE(pairs_csv.find(",xi,xi_flag,w_min_half\n"), std::string::npos);
 }
 
 TEST(AnalyzeJob, ReferencePairsGiveTheAccumulatedMap) {

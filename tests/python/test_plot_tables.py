@@ -34,7 +34,7 @@ TRAJ = os.path.join(WORK, "creep_n64.h5")
 
 MACRO = ["macro/" + k for k in ("time", "step", "eps_v", "gamma", "eps_xx", "eps_transverse", "volume_ratio",
                                 "strain")]
-PAIRS = ["pairs/" + k for k in ("frame_a", "frame_b", "t_a", "t_b", "t_mid")]
+PAIRS = ["pairs/" + k for k in ("frame_a", "frame_b", "t_a", "t_b", "t_mid", "w_min_half")]
 STATS = ["stats/" + k for k in ("n_invalid", "mean_D2", "alpha_eps_xx", "mean_eps_xx", "std_eps_xx", "gauss_mu",
                                 "gauss_w", "mean_gamma", "rate_gamma", "rate_D", "rate_R", "rate_misorientation",
                                 "pdf", "pdf_edges")]
@@ -93,13 +93,20 @@ class Tables(unittest.TestCase):
             b = reproduction_data.Run(os.path.join(d, "results"), "g", {"run": "r", "kind": "main"})
             for what in ("macro", "intervals", "rates"):
                 x, y = getattr(a, what)(), getattr(b, what)()
-                keys = set(x) - {"w_min_half"}  # an attribute of intervals.h5, not in the tables
-                self.assertEqual(keys, set(y) - {"w_min_half"}, what)
-                for k in keys:
+                self.assertEqual(set(x), set(y), what)
+                for k in x:
                     with self.subTest(what=what, key=k):
                         self.assertTrue(same(x[k], y[k]), f"{what} {k}")
-            self.assertTrue(np.isnan(b.intervals()["w_min_half"]))
+            self.assertGreater(a.intervals()["w_min_half"], 0)
             self.assertGreater(a.intervals()["pair_count"].sum(), 0)
+            # tables written before pairs.csv had the w_min_half column: the checks report it as unknown
+            p = os.path.join(d, "results", "g", "r", "intervals_csv", "pairs.csv")
+            rows = [line.rstrip("\n").split(",") for line in open(p)]
+            k = rows[0].index("w_min_half")
+            with open(p, "w") as f:
+                f.writelines(",".join(r[:k] + r[k + 1:]) + "\n" for r in rows)
+            self.assertTrue(np.isnan(b.intervals()["w_min_half"]))
+            self.assertTrue(same(a.intervals()["xi"], b.intervals()["xi"]))
 
     def test_gzipped_tables_read_the_same(self):
         gz = os.path.join(self.tmp, "gz_csv")
@@ -115,7 +122,10 @@ class Tables(unittest.TestCase):
         with self.assertRaises(analysis_tables.TableError) as e:
             t.get("grains/eps_xx")
         self.assertIn("/grains/eps_xx", str(e.exception))
-        self.assertIsNone(t.attr("correlation", "w_min_half"))
+        # w_min/2 of the correlation is the smallest of the pairs' (an attribute of the HDF5 file)
+        self.assertEqual(t.attr("correlation", "w_min_half"), cp.Analysis(self.intervals[0]).attr("correlation", "w_min_half"))
+        self.assertEqual(cp.open_analysis(self.uniform[1]).attr("correlation", "w_min_half"),
+                         cp.Analysis(self.uniform[0]).attr("correlation", "w_min_half"))
         with tempfile.TemporaryDirectory() as d:
             with self.assertRaises(cp.PlotError) as e:
                 cp.open_analysis(d)

@@ -41,13 +41,13 @@ bool has_correlation(const TrajectoryAnalysisResult& r) {
 void write_pairs_csv(const std::filesystem::path& dir, const TrajectoryAnalysisResult& res) {
   CsvWriter c(dir / "pairs.csv", {"frame_a", "frame_b", "t_a", "t_b", "t_mid", "n_invalid", "mean_D2", "S", "alpha_eps_xx",
                                   "mean_eps_xx", "std_eps_xx", "gauss_mu", "gauss_w", "mean_gamma", "rate_gamma", "rate_D",
-                                  "rate_R", "rate_misorientation", "xi", "xi_flag"});
+                                  "rate_R", "rate_misorientation", "xi", "xi_flag", "w_min_half"});
   for (std::size_t k = 0; k < res.rows.size(); ++k) {
     const PairRow& r = res.rows[k];
     c.row({static_cast<double>(r.frame_a), static_cast<double>(r.frame_b), r.t_a, r.t_b, r.t_mid,
            static_cast<double>(r.n_invalid), r.mean_D2, res.S.empty() ? kNoValue : res.S[k], r.alpha, r.mean_eps_xx,
            r.std_eps_xx, r.gauss_mu, r.gauss_w, r.mean_gamma, r.rate_gamma, r.rate_D, r.rate_R, r.rate_misorientation,
-           res.xi[k], static_cast<double>(res.xi_flag[k])});
+           res.xi[k], static_cast<double>(res.xi_flag[k]), r.r_limit});
   }
   c.close();
 }
@@ -150,6 +150,7 @@ void AnalysisResultWriter::write_pairs(const TrajectoryAnalysisResult& res) {
   out_.write_vector("/pairs/t_b", column<double>(rows, [](const PairRow& r) { return r.t_b; }), "t_0");
   out_.write_vector("/pairs/t_mid", column<double>(rows, [](const PairRow& r) { return r.t_mid; }), "t_0");
   out_.write_vector("/pairs/n_neighbor_pairs", column<std::int64_t>(rows, [](const PairRow& r) { return r.n_neighbor_pairs; }));
+  out_.write_vector("/pairs/w_min_half", column<double>(rows, [](const PairRow& r) { return r.r_limit; }), "d_p");
   out_.write_vector("/grains/id", res.ids);
   out_.write_vector("/stats/alpha_eps_xx", column<double>(rows, [](const PairRow& r) { return r.alpha; }));
   out_.write_vector("/stats/mean_D2", column<double>(rows, [](const PairRow& r) { return r.mean_D2; }), "d_p^2");
