@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
         ("time-per-step", po::value<double>(&o.reader.time_per_step)->default_value(0.0),
          "time = step x this [t_0 per step]; 0 = the file's times")  //
         ("quat-columns", po::value<std::string>(&quat),
-         "LAMMPS dumps: the four quaternion columns w,x,y,z by name (default: quatw.. or c_X[1..4])");
+         "LAMMPS dumps: the four quaternion columns w,x,y,z by name (default: quatw.., d2_quat[1..4] or c_X[1..4])");
     po::options_description sel("Frame pairs [t_a, t_b]");
     sel.add_options()                                                                                  //
         ("pairs", po::value<std::string>(&o.plan.pairs)->default_value("consecutive"),

@@ -14,15 +14,14 @@ std::string version_string(const std::string& app) {
   return app + " " + kVersion + " (commit " + kGitCommit + ")";
 }
 
-void add_common_options(po::options_description& desc, CommonOptions& common) {
+void add_common_options(po::options_description& desc, CommonOptions& common, const std::string& threads_help) {
   desc.add_options()                                                             //
       ("help,h", "print this help and exit")                                     //
       ("version", "print the version (and git commit) and exit")                 //
       ("config", po::value<std::string>(&common.config),
        "read options from this file too (INI style: name = value, same names as the long options; the "
        "command line wins)")                                                      //
-      ("threads", po::value<int>(&common.threads)->default_value(0),
-       "OpenMP threads (0 = OMP_NUM_THREADS or all cores); results do not depend on it")  //
+      ("threads", po::value<int>(&common.threads)->default_value(0), threads_help.c_str())  //
       ("quiet,q", po::bool_switch(&common.quiet), "no progress output on stderr");
 }
 

@@ -23,8 +23,11 @@ struct CommonOptions {
   std::string config;   ///< optional INI-style config file with the same option names
 };
 
-/// Adds --help, --version, --config FILE, --threads N, --quiet to `desc`.
-void add_common_options(po::options_description& desc, CommonOptions& common);
+/// Adds --help, --version, --config FILE, --threads N, --quiet to `desc`; `threads_help` replaces the text of
+/// --threads where 0 means something else than the OpenMP default.
+void add_common_options(po::options_description& desc, CommonOptions& common,
+                        const std::string& threads_help = "OpenMP threads (0 = OMP_NUM_THREADS or all cores); results do "
+                                                          "not depend on it");
 
 /// Parses argv (and the config file if --config is given; the command line wins). Prints help or the
 /// version and returns false if the app should exit 0 right away. Throws po::error on bad usage.

@@ -165,13 +165,13 @@ namespace {
 
 /// The --help text of creepkit-export.
 std::string usage_text(const std::string& app) {
-  return app + " TRAJ.h5 --format lammps-dump|extxyz|lammps-data -o OUT [--frames all|log|uniform|K,K,..]\n"
+  return app + " TRAJ.h5 --format lammps-dump|extxyz|lammps-data -o OUT [--frames all|log|uniform|requested|K,K,..]\n"
           "                [--analysis ANALYSIS.h5 --interval K|TA:TB] [options]\n\n"
           "Writes the frames of a trajectory for OVITO: positions [d_p] wrapped into the cell with image\n"
           "counters (LAMMPS ix iy iz / extxyz map_shift), orientation quaternions, grain ids, and with\n"
           "--analysis the per-grain gamma, D2, eps_xx, valid of one interval (the same values on every frame).\n"
           "Every frame is rotated into LAMMPS' triangular cell (a1 along x, a2 in the xy plane), positions and\n"
-          "orientations with it; numbers are written with 17 significant digits.\n"
+          "orientations with it; numbers are written as the shortest decimal that reads back exactly.\n"
           "  lammps-dump: ITEM: ATOMS id type x y z ix iy iz quatw quati quatj quatk [gamma D2 eps_xx valid];\n"
           "    OVITO maps quatw..quatk to Orientation.W/X/Y/Z by itself.\n"
           "  extxyz: Properties=species:S:1:pos:R:3:orientation:R:4:id:I:1:map_shift:I:3[...]; the\n"

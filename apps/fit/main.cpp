@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
         ("tau1", po::value<double>(),
          "tau_1 of that window [t_0], the same for every run and group (a study's time unit); default: the "
          "fitted tau_1 of the same run or group")                                                         //
-        ("label", po::value<std::string>(&o.label)->default_value(""), "a name stored in the JSON and CSV")  //
+        ("label", po::value<std::string>(&o.label)->default_value(""), "a name stored in the JSON")  //
         ("allow-unconverged",
          "exit 0 even if a creep-law fit did not converge (results are written in every case, with "
          "\"converged\": false)");

@@ -34,7 +34,8 @@ int main(int argc, char** argv) {
          "run only this group, or with GROUP/RUN only this run of it, with its packing's jam and the group's tau_1 "
          "but no group fit (repeatable; run names as --dry-run prints them)")  //
         ("bin-dir", po::value<std::string>(&bin_dir), "where creepkit-jam/-creep/-analyze/-fit are (default: beside this program)");
-    creepkit::app::add_common_options(desc, common);
+    creepkit::app::add_common_options(desc, common,
+                                      "OpenMP threads of every child (0 = [study] threads); results do not depend on it");
     po::options_description hidden;
     hidden.add_options()("study-file", po::value<std::string>(&config)->required(), "study INI file");
     po::positional_options_description pos;
