@@ -35,7 +35,7 @@ import h5py  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "plots"))
-from analysis_tables import read_csv  # noqa: E402  (the one reader of creepkit-analyze's CSV tables)
+from analysis_tables import read_csv, w_min_half  # noqa: E402  (the one reader of creepkit-analyze's CSV tables)
 
 MACRO_KEYS = ("time", "gamma", "eps_v", "eps_xx", "eps_transverse")
 CONTACT_TIMES = (1, 20, 100)  # [tau_1]: where the contact changes against t = 0 are counted
@@ -109,7 +109,7 @@ class Run:
                 "alpha": pairs["alpha_eps_xx"], "xi": pairs["xi"], "xi_flag": pairs["xi_flag"].astype(int),
                 "r": corr["r"], "C": np.array([corr[f"C_pair{k}"] for k in range(n)]),
                 "pair_count": np.array([counts[f"pair_count_pair{k}"] for k in range(n)]) if counts else None,
-                "w_min_half": float(np.min(pairs["w_min_half"])) if "w_min_half" in pairs else float("nan")}
+                "w_min_half": float("nan") if (half := w_min_half(pairs)) is None else half}
 
     def rates(self):
         p = self._h5("log.h5")

@@ -50,6 +50,12 @@ def read_csv(path):
     return None
 
 
+def w_min_half(pairs):
+    """/correlation's w_min_half from a pairs.csv table: the smallest of its w_min_half column (each pair's
+    w_min(t_a)/2); None for tables written before creepkit-analyze wrote that column."""
+    return float(np.min(pairs["w_min_half"])) if "w_min_half" in pairs else None
+
+
 class TableAnalysis:
     """One analysis directory of CSV tables, with the interface of creepkit_plot.Analysis."""
 
@@ -151,9 +157,9 @@ class TableAnalysis:
         return self._cache[name]
 
     def attr(self, group, key, default=None):
-        if (group, key) == ("correlation", "w_min_half") and self._t["correlation"] is not None \
-                and "w_min_half" in self._t["pairs"]:
-            return float(np.min(self._column("pairs", "w_min_half")))
+        if (group, key) == ("correlation", "w_min_half") and self._t["correlation"] is not None:
+            v = w_min_half(self._t["pairs"])
+            return default if v is None else v
         return default
 
     def sigma_ext(self):
